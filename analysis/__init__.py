@@ -1,0 +1,3 @@
+"""hoistcable.analysis: studies, the reproduction table, reports and the CLI."""
+
+__all__: list[str] = []

@@ -1,0 +1,285 @@
+"""The rows of the reproduction table, section by section of the paper."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+
+from analysis.reproduction import Row, register
+from symbolic.parameters import Band, Case, Drive, Elevator
+from symbolic.pigroups import pi7, pi8, pi9
+from symbolic.scaling import fully_scaled_design, practical_design
+
+
+def _fully_scaled(case: Case) -> Elevator:
+    m = case.model.elevator
+    return fully_scaled_design(
+        case.prototype,
+        linear_density_kg_m=m.linear_density_kg_m,
+        bending_stiffness_N_m2=m.bending_stiffness_N_m2,
+    )
+
+
+def _practical(case: Case, max_velocity_m_s: float | None = None) -> Elevator:
+    m = case.model.elevator
+    return practical_design(
+        case.prototype,
+        linear_density_kg_m=m.linear_density_kg_m,
+        bending_stiffness_N_m2=m.bending_stiffness_N_m2,
+        initial_length_m=m.initial_length_m,
+        max_velocity_m_s=m.max_velocity_m_s if max_velocity_m_s is None else max_velocity_m_s,
+        car_mass_kg=m.car_mass_kg,
+        gravity_sign=m.gravity_sign,
+    )
+
+
+def _drive(case: Case) -> Drive:
+    drive = case.model.drive
+    if drive is None:
+        raise ValueError("the model has no [drive] table")
+    return drive
+
+
+def _band(case: Case) -> Band:
+    if case.model.band is None:
+        raise ValueError("the model has no [band] table")
+    return case.model.band
+
+
+def _diameter_interval(drive: Drive, printed: dict[float, str]) -> tuple[float, float]:
+    """Pulley diameters (m) that reproduce each printed car speed at its motor speed."""
+    lo, hi = 0.0, math.inf
+    for rpm, text in printed.items():
+        half = 0.5 * 10.0 ** (-len(text.split(".")[1]))
+        per_metre = rpm / 60.0 / drive.gear_ratio * math.pi
+        lo = max(lo, (float(text) - half) / per_metre)
+        hi = min(hi, (float(text) + half) / per_metre)
+    return lo, hi
+
+
+def _speed_note(case: Case) -> str:
+    drive = _drive(case)
+    lo, hi = _diameter_interval(drive, {1120.0: "3.76", 1050.0: "3.53"})
+    r = case.model.band_loop.pulley_radius_m if case.model.band_loop else float("nan")
+    idler = Drive(
+        pulley_diameter_m=2 * r,
+        gear_ratio=drive.gear_ratio,
+        motor_speed_limit_rpm=drive.motor_speed_limit_rpm,
+        motor_working_speed_rpm=drive.motor_working_speed_rpm,
+    )
+    return (
+        f"A {drive.pulley_diameter_m * 1e3:.0f} mm pulley gives "
+        f"{drive.car_speed_m_s(1120):.3f} and {drive.car_speed_m_s(1050):.3f} m/s. "
+        f"Both printed speeds follow from one effective diameter of {lo * 1e3:.2f}-"
+        f"{hi * 1e3:.2f} mm, about 1.3 % less than 65 mm (the band's pitch circle or a "
+        f"measured effective radius); the {r * 1e3:.0f} mm radius of the idler pulleys "
+        f"(Sec. 5.2) gives {idler.car_speed_m_s(1120):.3f} and "
+        f"{idler.car_speed_m_s(1050):.3f} m/s. Table 2 keeps v_maxm = 3.53 m/s."
+    )
+
+
+def _band_note(case: Case) -> str:
+    density = case.model.elevator.linear_density_kg_m / _band(case).linear_density_kg_m(1.0)
+    return (
+        f"Agrees. The paper prints no density: ρm = 0.0392 kg/m implies {density:.0f} kg/m^3 "
+        "for this section, a stainless steel rather than carbon steel's 7850 kg/m^3."
+    )
+
+
+def _car_weight_note(case: Case) -> str:
+    p = case.prototype.elevator
+    return (
+        f"Table 1 prints T0p = 7414 N, but m_ep g = {p.car_mass_kg:g} kg x "
+        f"{p.gravity_m_s2:g} m/s^2 = {p.car_mass_kg * p.gravity_m_s2:.1f} N; g = 9.807 m/s^2 "
+        f"gives {p.car_mass_kg * 9.807:.1f} N, so the paper rounded g differently here. "
+        "The project keeps T0p = 7414 N as an input."
+    )
+
+
+def _practical_tension_note(case: Case) -> str:
+    speed = _drive(case).car_speed_m_s(_drive(case).motor_working_speed_rpm)
+    tension = _practical(case, speed).nominal_tension_N
+    return (
+        "Eq. (14) with the denominator v_maxp^2 (ERRATA). With the 65 mm pulley's "
+        f"{speed:.3f} m/s instead, T0m would be {tension:.1f} N."
+    )
+
+
+@register
+def secs_2_to_4() -> Iterator[Row]:
+    """Sec. 2 (prototype), Sec. 3 (pi groups) and Sec. 4 (scaling laws and model design)."""
+
+    def proto(case: Case) -> Elevator:
+        return case.prototype.elevator
+
+    def model(case: Case) -> Elevator:
+        return case.model.elevator
+
+    yield Row(
+        "Sec. 2, Table 1",
+        "T0p = m_ep g",
+        "N",
+        "7414",
+        lambda c: proto(c).car_mass_kg * proto(c).gravity_m_s2,
+        _car_weight_note,
+    )
+    yield Row("Eq. (9)", "Π7p = EI/(T0 l0²)", "-", "6.4e-9", lambda c: pi7(proto(c)))
+    yield Row("Eq. (9)", "Π8p = g l0 ρ/T0", "-", "0.2", lambda c: pi8(proto(c)))
+    yield Row(
+        "Eq. (9)",
+        "Π9p = m_e/(l0 ρ)",
+        "-",
+        "5.0",
+        lambda c: pi9(proto(c)),
+        lambda c: (
+            f"From Table 1, Π9p = 756/(171 x 1.005) = {pi9(proto(c)):.3f}. The printed 5.0 "
+            f"is 1/0.2, the inverse of the rounded Π8p: Π8p Π9p = "
+            f"{pi8(proto(c)) * pi9(proto(c)):.4f} (= m_e g/T0), and 1/Π8p = "
+            f"{1 / pi8(proto(c)):.3f}."
+        ),
+    )
+    yield Row("Sec. 4", "Π8p Π9p = m_e g/T0", "-", "1", lambda c: pi8(proto(c)) * pi9(proto(c)))
+    yield Row(
+        "Sec. 4, Eq. (10)",
+        "(EI)m of the 12.7 x 0.38 mm steel band, E = 207 GPa",
+        "N m^2",
+        "1.20e-2",
+        lambda c: _band(c).bending_stiffness_N_m2,
+        _band_note,
+    )
+    yield Row(
+        "Sec. 4, Eq. (11)",
+        "fully scaled T0m",
+        "N",
+        "175",
+        lambda c: _fully_scaled(c).nominal_tension_N,
+    )
+    yield Row(
+        "Sec. 4, Eq. (12)",
+        "fully scaled l0m",
+        "m",
+        "103.4",
+        lambda c: _fully_scaled(c).initial_length_m,
+    )
+    yield Row(
+        "Sec. 4, Eq. (13)",
+        "fully scaled m_em",
+        "kg",
+        "17.84",
+        lambda c: _fully_scaled(c).car_mass_kg,
+    )
+    yield Row(
+        "Sec. 4",
+        "car speed at 1120 rpm, 65 mm pulley",
+        "m/s",
+        "3.76",
+        lambda c: _drive(c).car_speed_m_s(_drive(c).motor_speed_limit_rpm),
+        _speed_note,
+    )
+    yield Row(
+        "Sec. 4, Table 2",
+        "car speed at 1050 rpm, 65 mm pulley (v_maxm)",
+        "m/s",
+        "3.53",
+        lambda c: _drive(c).car_speed_m_s(_drive(c).motor_working_speed_rpm),
+        "See the row above: the printed speeds imply a 64.1-64.2 mm effective diameter.",
+    )
+    yield Row(
+        "Sec. 4, Eq. (14)",
+        "practical T0m from v_maxm = 3.53 m/s",
+        "N",
+        "144",
+        lambda c: _practical(c).nominal_tension_N,
+        _practical_tension_note,
+    )
+    yield Row("Sec. 4", "Π7m", "-", "1.3e-5", lambda c: pi7(model(c)))
+    yield Row(
+        "Sec. 4",
+        "Π8m, upright model",
+        "-",
+        "0.007",
+        lambda c: abs(pi8(model(c))),
+    )
+    yield Row("Sec. 4", "Π8m, inverted model (e = -1)", "-", "-0.007", lambda c: pi8(model(c)))
+    yield Row(
+        "Sec. 4, Table 2",
+        "a_maxm from Π6",
+        "m/s^2",
+        "25.4",
+        lambda c: _practical(c).max_acceleration_m_s2,
+        lambda c: (
+            "The paper says Π5; the acceleration follows from Π6 = a ρ l0/T0 (ERRATA). "
+            f"Π6 with T0m = {_practical(c).nominal_tension_N:.2f} N from Eq. (14) gives "
+            f"{_practical(c).max_acceleration_m_s2:.2f} m/s^2; with T0m rounded to 144 N first, "
+            f"as the paper did, {_a_from_pi6(c, 144.0):.2f} m/s^2. Table 2 keeps 25.4 m/s^2."
+        ),
+    )
+    yield Row(
+        "Sec. 4, Table 2", "l_endm from Π4", "m", "0.31", lambda c: _practical(c).final_length_m
+    )
+    yield Row(
+        "Sec. 4",
+        "prototype tension at the sheave at the start, T0p + ρp l0p g",
+        "N",
+        "9099",
+        lambda c: proto(c).nominal_tension_N + _weight_N(proto(c)),
+        lambda c: (
+            f"7414 N + {_weight_N(proto(c)):.2f} N = "
+            f"{proto(c).nominal_tension_N + _weight_N(proto(c)):.2f} N: the paper truncates "
+            "rather than rounds (9100 N to four digits)."
+        ),
+    )
+    yield Row(
+        "Sec. 4",
+        "prototype tension increase along the cable at the start",
+        "%",
+        "22.7",
+        lambda c: 100 * _weight_N(proto(c)) / proto(c).nominal_tension_N,
+    )
+    yield Row(
+        "Sec. 4",
+        "prototype tension increase along the cable at the end",
+        "%",
+        "2.8",
+        lambda c: 100 * _weight_N(proto(c), proto(c).final_length_m) / proto(c).nominal_tension_N,
+    )
+    yield Row(
+        "Sec. 4",
+        "model band weight at the start, ρm l0m g",
+        "N",
+        "0.96",
+        lambda c: _weight_N(model(c)),
+        lambda c: f"ρm l0m g = {_weight_N(model(c)):.4f} N: the paper truncates (0.97 N rounded).",
+    )
+    yield Row(
+        "Sec. 4",
+        "model tension increase due to band weight",
+        "%",
+        "0.7",
+        lambda c: 100 * _weight_N(model(c)) / model(c).nominal_tension_N,
+    )
+    yield Row(
+        "Eq. (63)",
+        "y_maxm = (l0m/l0p) y_maxp",
+        "mm",
+        "1",
+        lambda c: (
+            1e3
+            * model(c).initial_length_m
+            / proto(c).initial_length_m
+            * c.prototype.disturbance.amplitude_m
+        ),
+    )
+
+
+def _a_from_pi6(case: Case, nominal_tension_N: float) -> float:
+    """The model's a_max from Π6 of the prototype at a given model tension."""
+    p, m = case.prototype.elevator, case.model.elevator
+    pi6 = p.max_acceleration_m_s2 * p.linear_density_kg_m * p.initial_length_m / p.nominal_tension_N
+    return pi6 * nominal_tension_N / (m.linear_density_kg_m * m.initial_length_m)
+
+
+def _weight_N(elevator: Elevator, length_m: float | None = None) -> float:
+    """Weight of the cable above the car, ρ l g."""
+    length = elevator.initial_length_m if length_m is None else length_m
+    return elevator.linear_density_kg_m * length * elevator.gravity_m_s2

@@ -1,0 +1,3 @@
+"""hoistcable.planning: movement profiles of the car and servo setpoint tables."""
+
+__all__: list[str] = []

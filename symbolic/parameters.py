@@ -1,0 +1,242 @@
+"""Parameter sets of the prototype and the scaled model, as frozen dataclasses in SI units.
+
+Table 1 (prototype), Table 2 (model), Table 3 (the model's band loop), the model's drive
+(Sec. 4) and the initial disturbance (Eqs. 62-63). Every value is checked on construction;
+a bad one raises :class:`~symbolic.errors.ParameterError` naming the field, the value and
+the allowed range.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+from typing import Any
+
+from symbolic.errors import ParameterError
+
+__all__ = ["Band", "BandLoop", "Case", "Disturbance", "Drive", "Elevator", "System"]
+
+
+def _param(unit: str, rule: str = "positive", *, default: Any = None, doc: str = "") -> Any:
+    """A dataclass field with a unit and a validation rule in its metadata."""
+    metadata = {"unit": unit, "rule": rule, "doc": doc}
+    if default is None:
+        return field(metadata=metadata)
+    return field(default=default, metadata=metadata)
+
+
+_RULES = {
+    "positive": (lambda x: x > 0, "must be a finite number > 0"),
+    "nonnegative": (lambda x: x >= 0, "must be a finite number >= 0"),
+    "sign": (lambda x: x in (1, -1), "must be +1 or -1"),
+    "angle": (lambda x: 0 < x <= 2 * math.pi, "must be in (0, 2π] rad"),
+    "gear": (lambda x: x > 0, "must be a finite number > 0"),
+    "count": (lambda x: x >= 1 and float(x).is_integer(), "must be a whole number >= 1"),
+}
+
+
+def _is_symbolic(value: object) -> bool:
+    return type(value).__module__.startswith("casadi")
+
+
+class _Checked:
+    """Checks and normalises the numeric fields of a frozen dataclass (``__post_init__``)."""
+
+    def __post_init__(self) -> None:
+        for f in fields(self):  # type: ignore[arg-type]
+            rule = f.metadata.get("rule")
+            if rule is None:
+                continue
+            value = getattr(self, f.name)
+            if _is_symbolic(value):
+                continue
+            unit = f.metadata["unit"]
+            check, allowed = _RULES[rule]
+            allowed = f"{allowed} [{unit}]" if unit else allowed
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                kind = type(value).__name__
+                raise ParameterError(f.name, value, f"{allowed}, got a {kind}")
+            if not math.isfinite(value):
+                raise ParameterError(f.name, value, allowed)
+            if not check(value):
+                raise ParameterError(f.name, value, allowed)
+            normalised = int(value) if rule in ("sign", "count") else float(value)
+            object.__setattr__(self, f.name, normalised)
+        self._check_relations()
+
+    def _check_relations(self) -> None:
+        """Checks between fields; overridden where there are any."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class Elevator(_Checked):
+    """Key parameters of one hoist cable and its car (Table 1 prototype, Table 2 model).
+
+    The position of the car is p = l0 − l(t); ``gravity_sign`` is the e of Eq. (53):
+    +1 for the prototype, −1 for the inverted model.
+    """
+
+    initial_length_m: float = _param("m", doc="l0, cable length above the car at the start")
+    final_length_m: float = _param("m", doc="l_end, cable length above the car at the end")
+    car_mass_kg: float = _param("kg", doc="m_e, car mass carried by this cable")
+    nominal_tension_N: float = _param("N", doc="T0, tension at the top of the car at rest")
+    linear_density_kg_m: float = _param("kg/m", doc="ρ, mass per unit length")
+    max_velocity_m_s: float = _param("m/s", doc="v_max")
+    max_acceleration_m_s2: float = _param("m/s^2", doc="a_max")
+    bending_stiffness_N_m2: float = _param("N m^2", doc="EI")
+    gravity_m_s2: float = _param("m/s^2", default=9.81, doc="g")
+    gravity_sign: int = _param("", "sign", default=1, doc="e of Eq. (53)")
+
+    def _check_relations(self) -> None:
+        if self.final_length_m >= self.initial_length_m:
+            raise ParameterError(
+                "final_length_m",
+                self.final_length_m,
+                f"must be < initial_length_m = {self.initial_length_m} [m]",
+            )
+
+    @property
+    def travel_m(self) -> float:
+        """Distance the car travels, l0 − l_end."""
+        return self.initial_length_m - self.final_length_m
+
+
+@dataclass(frozen=True, kw_only=True)
+class Disturbance(_Checked):
+    """Initial lateral displacement y(x, 0) = 16 y_max ξ² (1 − ξ)², zero velocity (Eqs. 62-63),
+    and the fixed cable particle observed in Fig. 6, ``particle_offset_m`` above the car."""
+
+    amplitude_m: float = _param("m", doc="y_max, displacement at mid-span")
+    particle_offset_m: float = _param("m", doc="distance of the observed particle from the car")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Drive(_Checked):
+    """Motor and drive pulley (sheave) that move the car: car speed = motor speed / gear ratio
+    × π × pulley diameter."""
+
+    pulley_diameter_m: float = _param("m")
+    gear_ratio: float = _param("", "gear", default=1.0, doc="motor turns per pulley turn")
+    motor_speed_limit_rpm: float = _param("rpm")
+    motor_working_speed_rpm: float = _param("rpm")
+    counts_per_revolution: int = _param("", "count", default=2**20, doc="encoder counts")
+
+    def _check_relations(self) -> None:
+        if self.motor_working_speed_rpm > self.motor_speed_limit_rpm:
+            raise ParameterError(
+                "motor_working_speed_rpm",
+                self.motor_working_speed_rpm,
+                f"must be <= motor_speed_limit_rpm = {self.motor_speed_limit_rpm} [rpm]",
+            )
+
+    def car_speed_m_s(self, motor_speed_rpm: float) -> float:
+        """Car speed at a motor speed (rpm)."""
+        return motor_speed_rpm / 60.0 / self.gear_ratio * math.pi * self.pulley_diameter_m
+
+    def motor_speed_rpm(self, car_speed_m_s: float) -> float:
+        """Motor speed (rpm) at a car speed; inverse of :meth:`car_speed_m_s`."""
+        return car_speed_m_s * 60.0 * self.gear_ratio / (math.pi * self.pulley_diameter_m)
+
+
+@dataclass(frozen=True, kw_only=True)
+class BandLoop(_Checked):
+    """The model's closed band loop (Sec. 5.2, Fig. 2, Table 3).
+
+    Segment lengths l2-l6 are fixed; l7 = ``car_side_total_m`` − l changes with the car
+    position. Friction forces are the kinetic frictions at the car (F_e), the band guide
+    (F_g) and each idler or tensioning pulley (F_p, a tension difference across it).
+    """
+
+    segment_l2_m: float = _param("m")
+    segment_l3_m: float = _param("m")
+    segment_l4_m: float = _param("m")
+    segment_l5_m: float = _param("m")
+    segment_l6_m: float = _param("m")
+    car_side_total_m: float = _param("m", doc="l + l7")
+    axial_stiffness_N: float = _param("N", doc="(EA)_m")
+    car_friction_N: float = _param("N", "nonnegative", doc="F_e")
+    guide_friction_N: float = _param("N", "nonnegative", doc="F_g")
+    pulley_friction_N: float = _param("N", "nonnegative", doc="F_p")
+    pulley_radius_m: float = _param("m")
+    pulley_width_m: float = _param("m")
+    pulley_density_kg_m3: float = _param("kg/m^3")
+    motor_wrap_angle_rad: float = _param("rad", "angle", doc="φ of Eq. (35)")
+
+    @property
+    def pulley_mass_kg(self) -> float:
+        """Mass of one solid idler or tensioning pulley, π r² w ρ."""
+        return math.pi * self.pulley_radius_m**2 * self.pulley_width_m * self.pulley_density_kg_m3
+
+    @property
+    def pulley_linear_inertia_kg(self) -> float:
+        """m_l = m/2, the linear inertia equivalent to one pulley's rotation (Eq. 31)."""
+        return 0.5 * self.pulley_mass_kg
+
+
+@dataclass(frozen=True, kw_only=True)
+class Band(_Checked):
+    """A flat band of rectangular section (Sec. 4): a band bends about its thin axis, so its
+    I = w h³/12 is far smaller than a round cable's of the same mass (Eq. 10)."""
+
+    width_m: float = _param("m")
+    thickness_m: float = _param("m")
+    youngs_modulus_Pa: float = _param("Pa")
+
+    @property
+    def second_moment_m4(self) -> float:
+        """I = w h³ / 12."""
+        return self.width_m * self.thickness_m**3 / 12.0
+
+    @property
+    def bending_stiffness_N_m2(self) -> float:
+        """EI of the band."""
+        return self.youngs_modulus_Pa * self.second_moment_m4
+
+    def linear_density_kg_m(self, density_kg_m3: float) -> float:
+        """ρ = density × w × h."""
+        return density_kg_m3 * self.width_m * self.thickness_m
+
+
+@dataclass(frozen=True, kw_only=True)
+class System:
+    """One elevator to simulate: prototype or model, with its disturbance, drive and, for the
+    model, its band loop."""
+
+    name: str
+    elevator: Elevator
+    disturbance: Disturbance
+    drive: Drive | None = None
+    band_loop: BandLoop | None = None
+    band: Band | None = None
+
+    def __post_init__(self) -> None:
+        offset = self.disturbance.particle_offset_m
+        if offset >= self.elevator.final_length_m:
+            raise ParameterError(
+                "disturbance.particle_offset_m",
+                offset,
+                f"must be < elevator.final_length_m = {self.elevator.final_length_m} [m]",
+            )
+        loop = self.band_loop
+        if loop is not None and loop.car_side_total_m <= self.elevator.initial_length_m:
+            raise ParameterError(
+                "band_loop.car_side_total_m",
+                loop.car_side_total_m,
+                f"must be > elevator.initial_length_m = {self.elevator.initial_length_m} [m]"
+                " so that segment l7 stays positive",
+            )
+
+
+@dataclass(frozen=True, kw_only=True)
+class Case:
+    """A prototype and the scaled model that represents it."""
+
+    name: str
+    prototype: System
+    model: System
+
+    def target(self, name: str) -> System:
+        """The system named ``prototype`` or ``model``."""
+        if name not in ("prototype", "model"):
+            raise ParameterError("target", name, "must be 'prototype' or 'model'")
+        return self.prototype if name == "prototype" else self.model

@@ -1,0 +1,12 @@
+import os
+
+import pytest
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+
+@pytest.fixture(scope="session")
+def case():
+    from symbolic.config import paper_case
+
+    return paper_case()

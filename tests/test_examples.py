@@ -1,0 +1,40 @@
+"""The example scripts run and print what they promise."""
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+def run(name: str, *args: str) -> str:
+    done = subprocess.run(
+        [sys.executable, str(EXAMPLES / name), *args],
+        capture_output=True,
+        text=True,
+        check=True,
+        env={"MPLBACKEND": "Agg", "PATH": ""},
+    )
+    return done.stdout
+
+
+def number_after(text: str, label: str) -> float:
+    return float(re.search(re.escape(label) + r"\s*([-+0-9.e]+)", text).group(1))
+
+
+def test_01_design_scaled_model_paper_band():
+    out = run("01_design_scaled_model.py")
+    # The paper's band reproduces Sec. 4: l0m = 103.4 m, T0m = 175 N, practical T0m = 144 N.
+    # The band's EI from its section is 0.012021 N m^2, not the rounded 1.20e-2 of Eq. (10);
+    # l0m ∝ EI^(1/3) moves by 0.06 %, so 0.1 m (one printed digit) is the tolerance.
+    fully, practical = out.split("practical model")
+    assert abs(number_after(fully, "l0 =") - 103.4) < 0.1
+    assert abs(number_after(fully, "T0 =") - 175) < 0.5
+    assert abs(number_after(practical, "T0 =") - 144) < 0.5
+    assert "Pi7" in out
+
+
+def test_01_design_scaled_model_other_band():
+    out = run("01_design_scaled_model.py", "--thickness-mm", "0.2", "--density", "8900")
+    assert "band: ρ = 0.0226" in out  # 8900 x 12.7e-3 x 0.2e-3 kg/m
