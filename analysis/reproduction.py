@@ -16,10 +16,30 @@ from decimal import Decimal
 
 from symbolic.parameters import Case
 
-__all__ = ["Row", "RowResult", "build_table", "format_markdown", "format_text", "register"]
+__all__ = [
+    "Row",
+    "RowResult",
+    "build_table",
+    "format_markdown",
+    "format_text",
+    "printed_tolerance",
+    "register",
+]
 
 Compute = Callable[[Case], float]
 Note = str | Callable[[Case], str]
+
+
+def printed_tolerance(text: str) -> float:
+    """Half a unit of the last significant printed digit: '0.2' → 0.05, '6.4e-9' → 5e-11,
+    '175' → 0.5. A whole number of five or more digits that ends in zeros ('119430') is
+    taken as rounded to its last nonzero digit (± 5), as tables print large coefficients."""
+    exponent = Decimal(text).as_tuple().exponent
+    assert isinstance(exponent, int)
+    digits = text.lstrip("+-")
+    if exponent == 0 and len(digits) >= 5 and digits.endswith("0"):
+        exponent = len(digits) - len(digits.rstrip("0"))
+    return 0.5 * 10.0**exponent
 
 
 @dataclass(frozen=True)
@@ -39,10 +59,7 @@ class Row:
 
     @property
     def printed_tolerance(self) -> float:
-        """Half a unit of the last printed digit: '0.2' → 0.05, '6.4e-9' → 5e-11."""
-        exponent = Decimal(self.paper).as_tuple().exponent
-        assert isinstance(exponent, int)
-        return 0.5 * 10.0**exponent
+        return printed_tolerance(self.paper)
 
 
 @dataclass(frozen=True)

@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 
-from analysis.reproduction import Row, register
+from analysis.reproduction import Row, printed_tolerance, register
+from planning.profile import PiecewiseProfile
+from planning.quintic import quintic_for
+from planning.scaled import TABLE6_EFFECTIVE_PULLEY_DIAMETER_M, model_profile, table6_similarity
 from symbolic.parameters import Band, Case, Drive, Elevator
 from symbolic.pigroups import pi7, pi8, pi9
 from symbolic.scaling import fully_scaled_design, practical_design
@@ -283,3 +286,178 @@ def _weight_N(elevator: Elevator, length_m: float | None = None) -> float:
     """Weight of the cable above the car, ρ l g."""
     length = elevator.initial_length_m if length_m is None else length_m
     return elevator.linear_density_kg_m * length * elevator.gravity_m_s2
+
+
+# -- Sec. 6, Tables 5 and 6 --------------------------------------------------------------
+
+TABLE5 = {  # region: (t_ip, C0..C5) as printed
+    1: ("1.33", "0", "0", "0", "0", "0.106", "-0.0316"),
+    2: ("6.67", "0.2", "0.5", "0.375", "0", "0", "0"),
+    3: ("8", "13.5", "4.5", "0.375", "0", "-0.106", "0.0316"),
+    4: ("30", "20", "5", "0", "0", "0", "0"),
+    5: ("31.33", "130", "5", "0", "0", "-0.106", "0.0316"),
+    6: ("36.67", "136.5", "4.5", "-0.375", "0", "0", "0"),
+    7: ("38", "149.8", "0.5", "-0.375", "0", "0.106", "-0.0316"),
+}
+TABLE6 = {
+    1: ("0.028", "0", "0", "0", "0", "8277", "-119430"),
+    2: ("0.139", "0.003", "0.35", "12.72", "0", "0", "0"),
+    3: ("0.166", "0.198", "3.17", "12.72", "0", "-8277", "119430"),
+    4: ("0.624", "0.293", "3.53", "0", "0", "0", "0"),
+    5: ("0.651", "1.907", "3.53", "0", "0", "-8277", "119430"),
+    6: ("0.762", "2.002", "3.17", "-12.72", "0", "0", "0"),
+    7: ("0.790", "2.197", "0.35", "-12.72", "0", "8277", "-119430"),
+}
+_UNITS = ("m", "m/s", "m/s^2", "m/s^3", "m/s^4", "m/s^5")
+
+
+def _prototype_quintic(case: Case) -> PiecewiseProfile:
+    return quintic_for(case.prototype.elevator)
+
+
+def _entry(profile: PiecewiseProfile, region: int, column: int) -> float:
+    """t_i (column -1) or C_column of region i (1-based) of a profile."""
+    if column < 0:
+        return float(profile.breakpoints_s[region])
+    return float(profile.coefficients[region - 1, column])
+
+
+def _table5_note(region: int, column: int, printed: str) -> Callable[[Case], str]:
+    def note(case: Case) -> str:
+        value = _entry(_prototype_quintic(case), region, column)
+        if column == 4:
+            p = case.prototype.elevator
+            rounded_t1 = float(TABLE5[1][0])
+            return (
+                f"C4 = a_max/(4 t1^2) (Eq. 48) = {value:.5f} with t1 = 4/3 s; the printed "
+                f"{printed} is a_max/(4 x {rounded_t1}^2) = "
+                f"{p.max_acceleration_m_s2 / (4 * rounded_t1**2):.5f}, computed with t1 rounded "
+                "to 1.33 s (C5 was not: with 1.33 s it would be -0.0319)."
+            )
+        if column == 0 and region in (3, 6):
+            return (
+                f"{value:.4f} m to more digits; the printed {printed} is rounded to one "
+                "decimal (exact: p2 = 13.5333, p5 = 136.4667 with t1 = 4/3 s)."
+            )
+        return ""
+
+    return note
+
+
+def _table6_note(region: int, column: int, printed: str) -> Callable[[Case], str]:
+    def note(case: Case) -> str:
+        literal = _entry(model_profile(case, "eq51"), region, column)
+        paper_inputs = _entry(model_profile(case, "table6"), region, column)
+        tol = printed_tolerance(printed)
+        if abs(literal - float(printed)) <= tol:
+            return ""
+        agrees = "agrees" if abs(paper_inputs - float(printed)) <= tol else "still differs"
+        used = table6_similarity(case).model
+        return (
+            f"Eq. (51) with Tables 1-2 gives {literal:.6g}; the paper's own inputs (length "
+            f"ratio of the travels 2.2/150, v_maxm = {used.max_velocity_m_s:.4f}"
+            f" m/s, hence T0m = {used.nominal_tension_N:.2f} N by "
+            f"Eq. (14)) give {paper_inputs:.6g}, which {agrees}. See the row 'Table 6 inputs'."
+        )
+
+    return note
+
+
+def _table_rows(table: dict, name: str, compute_profile, note_factory) -> Iterator[Row]:
+    for region, printed in table.items():
+        yield Row(
+            name,
+            f"t{region} (end of region {region})",
+            "s",
+            printed[0],
+            lambda c, r=region: _entry(compute_profile(c), r, -1),
+            note_factory(region, -1, printed[0]),
+        )
+        for n in range(6):
+            yield Row(
+                name,
+                f"C{n} of region {region}",
+                _UNITS[n],
+                printed[n + 1],
+                lambda c, r=region, k=n: _entry(compute_profile(c), r, k),
+                note_factory(region, n, printed[n + 1]),
+            )
+
+
+def _table6_inputs_note(case: Case) -> str:
+    p, m = case.prototype.elevator, case.model.elevator
+    L = m.travel_m / p.travel_m
+    c4p = -_entry(_prototype_quintic(case), 3, 4)
+    c5p = _entry(_prototype_quintic(case), 3, 5)
+    # C_nm = C_np L (v_ratio / L)^n of Eq. (51); invert the printed C4 = 8277 ± 0.5 and
+    # C5 = 119430 ± 5 for the velocity ratio at the length ratio L.
+    lo4, hi4 = (((x * L**3) / c4p) ** 0.25 for x in (8276.5, 8277.5))
+    lo5, hi5 = (((x * L**4) / c5p) ** 0.2 for x in (119425.0, 119435.0))
+    lo, hi = max(lo4, lo5) * p.max_velocity_m_s, min(hi4, hi5) * p.max_velocity_m_s
+    drive = _drive(case)
+    per_metre = drive.motor_working_speed_rpm / 60.0 / drive.gear_ratio * math.pi
+    d_lo, d_hi = _diameter_interval(drive, {1120.0: "3.76", 1050.0: "3.53"})
+    entries = [(r, k) for r in TABLE6 for k in range(-1, 6)]
+
+    def agree(variant: str) -> int:
+        prof = model_profile(case, variant)
+        ok = 0
+        for r, k in entries:
+            text = TABLE6[r][k + 1]
+            tol = printed_tolerance(text)
+            ok += abs(_entry(prof, r, k) - float(text)) <= tol * (1 + 1e-9)
+        return ok
+
+    return (
+        f"Eq. (51) with Tables 1-2 reproduces {agree('eq51')} of the {len(entries)} printed "
+        f"entries of Table 6; {agree('table6')} follow from the inputs the paper evidently "
+        f"used. The positions C0 need the length ratio of the travels, 2.2/150 = {L:.6f}, not "
+        f"l0m/l0p = {m.initial_length_m / p.initial_length_m:.6f}. Inverting the printed C4 and "
+        f"C5 at that ratio gives v_maxm = {lo:.5f}-{hi:.5f} m/s, the car speed at 1050 rpm for "
+        f"an effective pulley diameter of {lo / per_metre * 1e3:.3f}-{hi / per_metre * 1e3:.3f}"
+        f" mm, inside the {d_lo * 1e3:.2f}-{d_hi * 1e3:.2f} mm that the Sec. 4 speeds imply; "
+        f"Eq. (14) then gives T0m = 143.9 N, printed as 144 N. The profile 'table6' uses "
+        f"{TABLE6_EFFECTIVE_PULLEY_DIAMETER_M * 1e3:.3f} mm."
+    )
+
+
+@register
+def sec_6() -> Iterator[Row]:
+    """Sec. 6: Table 5 (prototype profile), Table 6 (model profile), Sec. 5.1 times."""
+    yield from _table_rows(TABLE5, "Table 5", _prototype_quintic, _table5_note)
+    yield from _table_rows(TABLE6, "Table 6", lambda c: model_profile(c, "eq51"), _table6_note)
+    yield Row(
+        "Table 6",
+        "Table 6 inputs: v_maxm that reproduces the printed C4, C5",
+        "m/s",
+        "3.53",
+        lambda c: table6_similarity(c).model.max_velocity_m_s,
+        _table6_inputs_note,
+    )
+    yield Row(
+        "Sec. 5.1",
+        "time of maximum acceleration (start of region 2)",
+        "s",
+        "1.33",
+        lambda c: _entry(_prototype_quintic(c), 1, -1),
+    )
+    yield Row(
+        "Sec. 5.1",
+        "time of maximum deceleration (end of region 6)",
+        "s",
+        "36.67",
+        lambda c: _entry(_prototype_quintic(c), 6, -1),
+    )
+    yield Row(
+        "Sec. 1, Sec. 6",
+        "prototype peak jerk (the industry limit is 1.5)",
+        "m/s^3",
+        "1.5",
+        lambda c: _prototype_quintic(c).peak_jerk_m_s3,
+        lambda c: (
+            "The paper prints the limit, not the value: 'the maximum jerk falls under the "
+            "range specified'. The peak jerk 1.5 a_max/(β t3) = "
+            f"{_prototype_quintic(c).peak_jerk_m_s3:.4f}"
+            " m/s^3 (Eqs. 39, 48) is 44 % under the 1.5 m/s^3 of Sec. 1."
+        ),
+    )

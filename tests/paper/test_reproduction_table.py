@@ -5,7 +5,7 @@ import dataclasses
 
 import pytest
 
-from analysis.reproduction import all_rows, build_table, evaluate
+from analysis.reproduction import all_rows, build_table, evaluate, printed_tolerance
 from symbolic.parameters import Case, System
 
 
@@ -49,7 +49,12 @@ def test_row_value_is_computed_from_the_case(case, row):
     assert isinstance(case.prototype, System)
     here = evaluate(row, case).value
     there = evaluate(row, perturbed(case)).value
-    assert here != there, f"{row.quantity}: the value does not depend on the parameters"
+    if row.paper_value == 0:
+        # A printed zero that the equations make exactly zero (C3 = 0 by Eq. 45, the start
+        # at rest, ...) cannot move with the parameters: it must stay exactly zero.
+        assert here == 0.0 and there == 0.0, f"{row.quantity}: {here}, {there}"
+    else:
+        assert here != there, f"{row.quantity}: the value does not depend on the parameters"
 
 
 def test_json_keys(case):
@@ -58,7 +63,8 @@ def test_json_keys(case):
 
 
 def test_printed_tolerance():
-    row = ROWS[0]
-    assert dataclasses.replace(row, paper="0.2").printed_tolerance == pytest.approx(0.05)
-    assert dataclasses.replace(row, paper="6.4e-9").printed_tolerance == pytest.approx(5e-11)
-    assert dataclasses.replace(row, paper="175").printed_tolerance == pytest.approx(0.5)
+    assert printed_tolerance("0.2") == pytest.approx(0.05)
+    assert printed_tolerance("6.4e-9") == pytest.approx(5e-11)
+    assert printed_tolerance("175") == pytest.approx(0.5)
+    assert printed_tolerance("9099") == pytest.approx(0.5)
+    assert printed_tolerance("-119430") == pytest.approx(5.0)

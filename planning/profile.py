@@ -1,0 +1,355 @@
+"""The one movement-profile interface: a piecewise polynomial position of the car.
+
+Every planner (the seven-region quintic of Sec. 6, ruckig, the NLP-optimal profiles)
+returns a :class:`PiecewiseProfile`, so the simulator, the servo-table writer and the
+reports never care which one they got. The car position is p(t) = l0 − l(t) (ERRATA,
+Sec. 6): p = 0 at the start, the travel at the end. Before the first breakpoint and after
+the last the car rests at its start and end points.
+
+Coefficients are the paper's ``C_n^(i)`` of Eq. (36): ascending powers of the local time
+t − t_(i-1) in region i.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from symbolic.errors import HoistcableError, ParameterError
+from symbolic.files import write_text_atomic
+
+__all__ = ["FORMAT", "PiecewiseProfile", "ProfileError", "ProfileSamples"]
+
+FORMAT = "hoistcable.profile/1"
+
+
+class ProfileError(HoistcableError, ValueError):
+    """A profile that cannot be planned, loaded or evaluated."""
+
+
+def _derivative(coefficients: np.ndarray, order: int) -> np.ndarray:
+    """Coefficients (ascending, one row per region) of the ``order``-th time derivative."""
+    c = np.array(coefficients, dtype=float)
+    for _ in range(order):
+        powers = np.arange(1, c.shape[1])
+        c = c[:, 1:] * powers if c.shape[1] > 1 else np.zeros((c.shape[0], 1))
+        if c.shape[1] == 0:
+            c = np.zeros((c.shape[0], 1))
+    return c
+
+
+def _horner(c: Sequence[float] | np.ndarray, tau: np.ndarray) -> np.ndarray:
+    out = np.full_like(tau, c[-1])
+    for coefficient in c[-2::-1]:
+        out = out * tau + coefficient
+    return out
+
+
+@dataclass(frozen=True)
+class ProfileSamples:
+    """p, v, a, j of a profile at some times (SI: m, m/s, m/s², m/s³)."""
+
+    time_s: np.ndarray
+    position_m: np.ndarray
+    velocity_m_s: np.ndarray
+    acceleration_m_s2: np.ndarray
+    jerk_m_s3: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class PiecewiseProfile:
+    """A rest-to-rest car movement with piecewise polynomial position.
+
+    ``breakpoints_s`` has one more entry than ``coefficients`` has rows; region i runs from
+    ``breakpoints_s[i]`` to ``breakpoints_s[i + 1]`` (zero-length regions are allowed, as at
+    β = 0 or 0.5). ``info`` holds what the planner wants to say (limits used, flags).
+    """
+
+    breakpoints_s: np.ndarray
+    coefficients: np.ndarray
+    kind: str = "piecewise"
+    info: Mapping[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        t = np.asarray(self.breakpoints_s, dtype=float)
+        c = np.atleast_2d(np.asarray(self.coefficients, dtype=float))
+        if t.ndim != 1 or t.size < 2:
+            raise ProfileError("breakpoints_s must be a list of at least two times [s]")
+        if c.shape[0] != t.size - 1:
+            raise ProfileError(
+                f"coefficients has {c.shape[0]} rows; breakpoints_s needs {t.size - 1} "
+                "(one a region)"
+            )
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(c))):
+            raise ProfileError("breakpoints_s and coefficients must be finite numbers")
+        if np.any(np.diff(t) < 0):
+            raise ProfileError("breakpoints_s must not decrease")
+        if t[-1] <= t[0]:
+            raise ProfileError(f"the profile has zero duration ({t[0]} s to {t[-1]} s)")
+        t.setflags(write=False)
+        c.setflags(write=False)
+        object.__setattr__(self, "breakpoints_s", t)
+        object.__setattr__(self, "coefficients", c)
+        object.__setattr__(self, "info", dict(self.info))
+
+    # -- basic facts -------------------------------------------------------------------
+    @property
+    def start_time_s(self) -> float:
+        return float(self.breakpoints_s[0])
+
+    @property
+    def end_time_s(self) -> float:
+        return float(self.breakpoints_s[-1])
+
+    @property
+    def duration_s(self) -> float:
+        """Flight time from the first to the last breakpoint."""
+        return self.end_time_s - self.start_time_s
+
+    @property
+    def degree(self) -> int:
+        return self.coefficients.shape[1] - 1
+
+    @property
+    def region_count(self) -> int:
+        return self.coefficients.shape[0]
+
+    @cached_property
+    def _derivatives(self) -> tuple[np.ndarray, ...]:
+        return tuple(_derivative(self.coefficients, k) for k in range(4))
+
+    @cached_property
+    def start_position_m(self) -> float:
+        return float(self.coefficients[0, 0])
+
+    @cached_property
+    def end_position_m(self) -> float:
+        c = self.coefficients[-1]
+        return float(_horner(c, np.array([self.breakpoints_s[-1] - self.breakpoints_s[-2]]))[0])
+
+    @property
+    def travel_m(self) -> float:
+        return self.end_position_m - self.start_position_m
+
+    # -- numeric evaluation -------------------------------------------------------------
+    def _quantity(self, order: int, t: np.ndarray) -> np.ndarray:
+        t = np.asarray(t, dtype=float)
+        flat = t.ravel()
+        out = np.empty_like(flat)
+        c = self._derivatives[order]
+        breaks = self.breakpoints_s
+        rest = (self.start_position_m, self.end_position_m) if order == 0 else (0.0, 0.0)
+        before, after = flat < breaks[0], flat > breaks[-1]
+        out[before], out[after] = rest
+        inside = ~(before | after)
+        if np.all(np.diff(flat) >= 0):  # sorted: each region is a contiguous slice
+            edges = np.searchsorted(flat, breaks[1:-1], side="left")
+            lo = np.searchsorted(flat, breaks[0], side="left")
+            hi = np.searchsorted(flat, breaks[-1], side="right")
+            bounds = np.concatenate(([lo], np.clip(edges, lo, hi), [hi]))
+            for i in range(self.region_count):
+                s = slice(bounds[i], bounds[i + 1])
+                if s.stop > s.start:
+                    out[s] = _horner(c[i], flat[s] - breaks[i])
+        else:
+            idx = np.clip(
+                np.searchsorted(breaks, flat[inside], side="right") - 1, 0, self.region_count - 1
+            )
+            tau = flat[inside] - breaks[idx]
+            ci = c[idx]
+            acc = ci[:, -1].copy()
+            for k in range(ci.shape[1] - 2, -1, -1):
+                acc = acc * tau + ci[:, k]
+            out[inside] = acc
+        return out.reshape(t.shape)
+
+    def position(self, t: np.ndarray | float) -> np.ndarray:
+        """p(t) [m]."""
+        return self._quantity(0, np.asarray(t))
+
+    def velocity(self, t: np.ndarray | float) -> np.ndarray:
+        """v(t) = ṗ [m/s]."""
+        return self._quantity(1, np.asarray(t))
+
+    def acceleration(self, t: np.ndarray | float) -> np.ndarray:
+        """a(t) = p̈ [m/s²]."""
+        return self._quantity(2, np.asarray(t))
+
+    def jerk(self, t: np.ndarray | float) -> np.ndarray:
+        """j(t) = d³p/dt³ [m/s³] inside the regions (a jump of a is not a number here: see
+        :attr:`acceleration_jumps`)."""
+        return self._quantity(3, np.asarray(t))
+
+    def sample(self, t: np.ndarray) -> ProfileSamples:
+        """p, v, a, j at the times ``t``."""
+        t = np.asarray(t, dtype=float)
+        return ProfileSamples(
+            t, self.position(t), self.velocity(t), self.acceleration(t), self.jerk(t)
+        )
+
+    # -- CasADi ------------------------------------------------------------------------
+    def casadi_expressions(self, t: ca.SX | ca.MX) -> tuple[Any, Any, Any, Any]:
+        """p, v, a, j as CasADi expressions of a symbolic scalar time (SX or MX)."""
+        breaks = self.breakpoints_s
+        outputs = []
+        for order in range(4):
+            c = self._derivatives[order]
+            rest_after = self.end_position_m if order == 0 else 0.0
+            rest_before = self.start_position_m if order == 0 else 0.0
+            expr = rest_after + 0 * t
+            for i in range(self.region_count - 1, -1, -1):
+                if breaks[i + 1] <= breaks[i]:
+                    continue
+                tau = t - breaks[i]
+                poly = c[i, -1] + 0 * t
+                for k in range(c.shape[1] - 2, -1, -1):
+                    poly = poly * tau + c[i, k]
+                expr = ca.if_else(t <= breaks[i + 1], poly, expr)
+            outputs.append(ca.if_else(t < breaks[0], rest_before + 0 * t, expr))
+        return tuple(outputs)  # type: ignore[return-value]
+
+    @cached_property
+    def casadi_function(self) -> ca.Function:
+        """``profile(t) -> (p, v, a, j)`` as one CasADi Function (built once)."""
+        t = ca.SX.sym("t")
+        return ca.Function(
+            "profile", [t], list(self.casadi_expressions(t)), ["t"], ["p", "v", "a", "j"]
+        )
+
+    # -- peaks and continuity ------------------------------------------------------------
+    def _peak_abs(self, order: int) -> float:
+        """max |d^order p/dt^order| over the movement, from the roots of the next derivative."""
+        c = self._derivatives[order]
+        dc = _derivative(c, 1)
+        best = 0.0
+        for i in range(self.region_count):
+            h = self.breakpoints_s[i + 1] - self.breakpoints_s[i]
+            if h <= 0:
+                continue
+            candidates = [0.0, h]
+            nonzero = np.flatnonzero(np.abs(dc[i]) > 0)
+            if nonzero.size and nonzero[-1] > 0:
+                roots = np.roots(dc[i][: nonzero[-1] + 1][::-1])
+                candidates += [r.real for r in roots if abs(r.imag) < 1e-12 and 0 < r.real < h]
+            best = max(best, float(np.max(np.abs(_horner(c[i], np.array(candidates))))))
+        return best
+
+    def _jumps(self, order: int) -> np.ndarray:
+        """|jump| of the ``order``-th derivative at each breakpoint, rest included outside."""
+        c = self._derivatives[order]
+        breaks = self.breakpoints_s
+        rest = (self.start_position_m, self.end_position_m) if order == 0 else (0.0, 0.0)
+        left = [rest[0]]
+        right = []
+        for i in range(self.region_count):
+            h = breaks[i + 1] - breaks[i]
+            right.append(c[i, 0])
+            left.append(float(_horner(c[i], np.array([h]))[0]))
+        right.append(rest[1])
+        jumps = np.abs(np.array(right) - np.array(left))
+        # merge zero-length regions: compare the states on both sides of each instant
+        return jumps
+
+    @cached_property
+    def acceleration_jumps(self) -> np.ndarray:
+        """|a(t+) − a(t−)| at each breakpoint [m/s²]; nonzero means infinite jerk there."""
+        return self._jumps(2)
+
+    @cached_property
+    def jerk_jumps(self) -> np.ndarray:
+        """|j(t+) − j(t−)| at each breakpoint [m/s³]."""
+        return self._jumps(3)
+
+    def _tolerance(self, order: int) -> float:
+        return 1e-9 * max(self._peak_abs(order), 1e-300)
+
+    @property
+    def infinite_jerk(self) -> bool:
+        """True where the acceleration jumps (β = 0 of Sec. 6)."""
+        return bool(np.any(self.acceleration_jumps > self._tolerance(2)))
+
+    @cached_property
+    def peak_velocity_m_s(self) -> float:
+        return self._peak_abs(1)
+
+    @cached_property
+    def peak_acceleration_m_s2(self) -> float:
+        return self._peak_abs(2)
+
+    @cached_property
+    def peak_jerk_m_s3(self) -> float:
+        """max |j|, infinite where the acceleration jumps."""
+        return math.inf if self.infinite_jerk else self._peak_abs(3)
+
+    @cached_property
+    def largest_jerk_jump_m_s3(self) -> float:
+        """The largest jump of the jerk at a breakpoint (infinite where a jumps)."""
+        return math.inf if self.infinite_jerk else float(np.max(self.jerk_jumps))
+
+    # -- plain data -------------------------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "format": FORMAT,
+            "kind": self.kind,
+            "breakpoints_s": self.breakpoints_s.tolist(),
+            "position_coefficients": self.coefficients.tolist(),
+            "coefficient_convention": "ascending powers of (t - breakpoints_s[i]), Eq. (36)",
+            "info": _jsonable(self.info),
+        }
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> PiecewiseProfile:
+        if data.get("format") != FORMAT:
+            raise ProfileError(
+                f"not a hoistcable profile (format {data.get('format')!r}, expected {FORMAT!r})"
+            )
+        try:
+            return cls(
+                breakpoints_s=np.asarray(data["breakpoints_s"], dtype=float),
+                coefficients=np.asarray(data["position_coefficients"], dtype=float),
+                kind=str(data.get("kind", "piecewise")),
+                info=dict(data.get("info", {})),
+            )
+        except KeyError as error:
+            raise ProfileError(f"profile file lacks the key {error.args[0]!r}") from None
+        except (TypeError, ValueError) as error:
+            if isinstance(error, ProfileError):
+                raise
+            raise ProfileError(f"profile file has a malformed array: {error}") from None
+
+    def save(self, path: str | Path, *, force: bool = False) -> Path:
+        """Write the profile as JSON, whole or not at all; an existing file needs ``force``."""
+        return write_text_atomic(path, json.dumps(self.to_dict(), indent=1), force=force)
+
+    @classmethod
+    def load(cls, path: str | Path) -> PiecewiseProfile:
+        path = Path(path)
+        try:
+            data = json.loads(path.read_text("utf-8"))
+        except OSError as error:
+            raise ParameterError(
+                "profile file", str(path), f"cannot be read: {error.strerror}"
+            ) from None
+        except json.JSONDecodeError as error:
+            raise ProfileError(f"{path}: not valid JSON: {error}") from None
+        return cls.from_dict(data)
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, Mapping):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple | np.ndarray):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    return value

@@ -1,0 +1,98 @@
+"""A prototype profile scaled to the model, or back (Eq. 51), and the named model profiles.
+
+``eq51``
+    Eq. (51) as printed, with the prototype and model of Tables 1 and 2.
+``table6``
+    The inputs that reproduce Table 6: the length ratio of the travels (2.2 m / 150 m
+    instead of l0m/l0p = 2.51/171) and the tension of Eq. (14) at the car speed that the
+    drive gives at its working speed with the effective pulley diameter of Sec. 4
+    (64.154 mm, :data:`TABLE6_EFFECTIVE_PULLEY_DIAMETER_M`). See the reproduction table.
+``direct``
+    The quintic planned for the model's own travel, v_max and a_max of Table 2.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from planning.profile import PiecewiseProfile
+from planning.quintic import PAPER_BETA, quintic_for
+from symbolic.errors import ParameterError
+from symbolic.parameters import Case, Elevator
+from symbolic.scaling import Similarity, practical_design
+
+__all__ = [
+    "MODEL_VARIANTS",
+    "TABLE6_EFFECTIVE_PULLEY_DIAMETER_M",
+    "model_profile",
+    "scale_profile",
+    "table6_similarity",
+]
+
+MODEL_VARIANTS = ("eq51", "table6", "direct")
+
+# Inferred, not printed: the speeds 3.76 and 3.53 m/s at 1120 and 1050 rpm (Sec. 4) need a
+# diameter of 64.12-64.20 mm; Table 6 (C4, C5 of region 1) needs 64.153-64.154 mm. The
+# reproduction table computes both intervals.
+TABLE6_EFFECTIVE_PULLEY_DIAMETER_M = 0.064154
+
+
+def scale_profile(
+    profile: PiecewiseProfile, similarity: Similarity, *, to: str = "model"
+) -> PiecewiseProfile:
+    """Times scale by t_m/t_p and coefficients by C_nm/C_np of Eq. (51)."""
+    if to not in ("model", "prototype"):
+        raise ParameterError("to", to, "must be 'model' or 'prototype'")
+    powers = np.arange(profile.degree + 1)
+    time = similarity.time_ratio
+    coefficient = np.array([similarity.coefficient_ratio(int(n)) for n in powers])
+    if to == "prototype":
+        time, coefficient = 1.0 / time, 1.0 / coefficient
+    info = {**profile.info, "scaled_to": to, "time_ratio": time}
+    return PiecewiseProfile(
+        profile.breakpoints_s * time,
+        profile.coefficients * coefficient,
+        kind=profile.kind,
+        info=info,
+    )
+
+
+def table6_similarity(case: Case) -> Similarity:
+    """The prototype-to-model scales that reproduce Table 6 (see the module docstring)."""
+    p, m = case.prototype.elevator, case.model.elevator
+    drive = case.model.drive
+    if drive is None:
+        raise ParameterError("model.drive", None, "is needed for the table6 variant")
+    speed = drive.motor_working_speed_rpm / 60.0 / drive.gear_ratio * np.pi
+    speed *= TABLE6_EFFECTIVE_PULLEY_DIAMETER_M
+    model = practical_design(
+        p,
+        linear_density_kg_m=m.linear_density_kg_m,
+        bending_stiffness_N_m2=m.bending_stiffness_N_m2,
+        initial_length_m=p.initial_length_m * m.travel_m / p.travel_m,
+        max_velocity_m_s=float(speed),
+        car_mass_kg=m.car_mass_kg,
+        gravity_sign=m.gravity_sign,
+    )
+    return Similarity(p, model)
+
+
+def model_profile(case: Case, variant: str = "eq51", beta: float = PAPER_BETA) -> PiecewiseProfile:
+    """The model's quintic profile by the named variant (module docstring)."""
+    prototype: Elevator = case.prototype.elevator
+    if variant == "eq51":
+        profile = scale_profile(
+            quintic_for(prototype, beta), Similarity.between(case.prototype, case.model)
+        )
+    elif variant == "table6":
+        profile = scale_profile(quintic_for(prototype, beta), table6_similarity(case))
+    elif variant == "direct":
+        profile = quintic_for(case.model.elevator, beta)
+    else:
+        raise ParameterError("variant", variant, f"must be one of {', '.join(MODEL_VARIANTS)}")
+    return PiecewiseProfile(
+        profile.breakpoints_s,
+        profile.coefficients,
+        kind="quintic",
+        info={**profile.info, "variant": variant},
+    )

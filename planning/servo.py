@@ -1,0 +1,165 @@
+"""Servo setpoint tables from any movement profile: a cyclic position table and a PVT
+(position-velocity-time) table, for the model's drive or a prototype's. Computation here;
+:func:`write_servo_table` only writes."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from planning.limits import check_range
+from planning.profile import PiecewiseProfile, ProfileError
+from symbolic.files import write_text_atomic
+from symbolic.parameters import Drive
+
+__all__ = [
+    "MAX_CYCLE_S",
+    "MIN_CYCLE_S",
+    "ServoTable",
+    "pvt_table",
+    "servo_table",
+    "write_servo_table",
+]
+
+MIN_CYCLE_S = 62.5e-6
+MAX_CYCLE_S = 32e-3
+
+CYCLIC_COLUMNS = (
+    "time_s",
+    "position_m",
+    "velocity_m_s",
+    "acceleration_m_s2",
+    "jerk_m_s3",
+    "motor_angle_rad",
+    "motor_speed_rpm",
+    "motor_position_counts",
+)
+PVT_COLUMNS = (
+    "time_s",
+    "segment_time_s",
+    "position_m",
+    "velocity_m_s",
+    "motor_position_counts",
+    "motor_velocity_counts_s",
+)
+
+
+class SpeedLimitError(ProfileError):
+    """The profile asks the motor for more than its speed limit."""
+
+
+@dataclass(frozen=True)
+class ServoTable:
+    """Columns of equal length (``columns`` names them, SI units in the names)."""
+
+    columns: dict[str, np.ndarray]
+    kind: str
+    cycle_s: float
+    peak_motor_speed_rpm: float
+    max_interpolation_error_m: float = 0.0
+
+    @property
+    def rows(self) -> int:
+        return len(next(iter(self.columns.values())))
+
+    def csv_text(self) -> str:
+        names = list(self.columns)
+        lines = [",".join(names)]
+        cols = [self.columns[n] for n in names]
+        for k in range(self.rows):
+            lines.append(
+                ",".join(_format(name, col[k]) for name, col in zip(names, cols, strict=True))
+            )
+        return "\n".join(lines) + "\n"
+
+
+def _format(name: str, value: float) -> str:
+    return str(int(value)) if name.endswith("_counts") else f"{value:.10g}"
+
+
+def _motor(
+    drive: Drive, position_m: np.ndarray, velocity_m_s: np.ndarray
+) -> tuple[np.ndarray, ...]:
+    angle = 2.0 * drive.gear_ratio * position_m / drive.pulley_diameter_m
+    rpm = 60.0 * drive.gear_ratio * velocity_m_s / (math.pi * drive.pulley_diameter_m)
+    counts = np.rint(angle / (2 * math.pi) * drive.counts_per_revolution).astype(np.int64)
+    return angle, rpm, counts
+
+
+def _check_speed(profile: PiecewiseProfile, drive: Drive) -> float:
+    """Peak motor speed (exact, from the profile's peak velocity); error above the limit."""
+    peak_rpm = drive.motor_speed_rpm(profile.peak_velocity_m_s)
+    if peak_rpm > drive.motor_speed_limit_rpm * (1 + 1e-12):
+        t = np.linspace(profile.start_time_s, profile.end_time_s, 20001)
+        when = float(t[np.argmax(np.abs(profile.velocity(t)))])
+        raise SpeedLimitError(
+            f"the profile needs {peak_rpm:.1f} rpm at t = {when:.4g} s, "
+            f"{peak_rpm - drive.motor_speed_limit_rpm:.1f} rpm above the motor speed limit of "
+            f"{drive.motor_speed_limit_rpm:g} rpm"
+        )
+    return peak_rpm
+
+
+def _grid(profile: PiecewiseProfile, step_s: float) -> np.ndarray:
+    n = math.ceil(profile.duration_s / step_s - 1e-9)
+    return profile.start_time_s + step_s * np.arange(n + 1)
+
+
+def servo_table(profile: PiecewiseProfile, drive: Drive, *, cycle_s: float = 1e-3) -> ServoTable:
+    """Setpoints every ``cycle_s`` (62.5 µs to 32 ms) from the start until the car rests at
+    the end (the last row is at or after the arrival)."""
+    cycle_s = check_range("cycle_s", cycle_s, MIN_CYCLE_S, MAX_CYCLE_S, "s")
+    peak_rpm = _check_speed(profile, drive)
+    t = _grid(profile, cycle_s)
+    s = profile.sample(t)
+    angle, rpm, counts = _motor(drive, s.position_m, s.velocity_m_s)
+    columns = dict(
+        zip(
+            CYCLIC_COLUMNS,
+            (t, s.position_m, s.velocity_m_s, s.acceleration_m_s2, s.jerk_m_s3, angle, rpm, counts),
+            strict=True,
+        )
+    )
+    return ServoTable(columns, "csv", cycle_s, peak_rpm)
+
+
+def pvt_table(profile: PiecewiseProfile, drive: Drive, *, segment_s: float = 10e-3) -> ServoTable:
+    """Position and velocity at the ends of segments of ``segment_s``, as a drive's PVT
+    (interpolated-position) mode takes them: the drive joins them by cubic Hermite
+    interpolation. ``max_interpolation_error_m`` is the largest distance between that
+    cubic and the profile, checked at ten points inside every segment."""
+    segment_s = check_range("segment_s", segment_s, MIN_CYCLE_S, 1.0, "s")
+    peak_rpm = _check_speed(profile, drive)
+    t = _grid(profile, segment_s)
+    p, v = profile.position(t), profile.velocity(t)
+    _, _, counts = _motor(drive, p, v)
+    counts_per_m = (
+        2.0
+        * drive.gear_ratio
+        / drive.pulley_diameter_m
+        / (2 * math.pi)
+        * drive.counts_per_revolution
+    )
+    h = np.diff(t)
+    u = np.linspace(0.0, 1.0, 12)[1:-1, None]
+    h00, h10 = 2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u
+    h01, h11 = -2 * u**3 + 3 * u**2, u**3 - u**2
+    hermite = h00 * p[:-1] + h10 * h * v[:-1] + h01 * p[1:] + h11 * h * v[1:]
+    exact = profile.position(t[:-1] + u * h)
+    error = float(np.max(np.abs(hermite - exact))) if h.size else 0.0
+    columns = dict(
+        zip(
+            PVT_COLUMNS,
+            (t, np.concatenate(([0.0], h)), p, v, counts, v * counts_per_m),
+            strict=True,
+        )
+    )
+    return ServoTable(columns, "pvt", segment_s, peak_rpm, error)
+
+
+def write_servo_table(table: ServoTable, path: str | Path, *, force: bool = False) -> Path:
+    """Write a table as CSV, whole or not at all; an existing file needs ``force``."""
+    return write_text_atomic(path, table.csv_text(), force=force)
