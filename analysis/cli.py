@@ -6,9 +6,14 @@ import argparse
 import json
 import sys
 from collections.abc import Callable, Sequence
+from fractions import Fraction
+from typing import TYPE_CHECKING
 
 from symbolic.config import load_case
-from symbolic.errors import HoistcableError
+from symbolic.errors import HoistcableError, ParameterError
+
+if TYPE_CHECKING:
+    pass
 
 __all__ = ["main"]
 
@@ -31,6 +36,86 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         print(format_markdown(results))
     else:
         print(format_text(results))
+    return 0
+
+
+def _beta(text: str) -> float:
+    try:
+        return float(Fraction(text))
+    except (ValueError, ZeroDivisionError):
+        raise argparse.ArgumentTypeError(
+            f"beta = {text!r}: must be a number such as 0.2 or 1/6"
+        ) from None
+
+
+def _profile_from_args(args: argparse.Namespace):
+    from planning.catalog import named_profile
+
+    return named_profile(
+        load_case(args.config),
+        args.kind,
+        args.target,
+        variant=args.variant,
+        beta=args.beta,
+        max_jerk_m_s3=args.jerk,
+    )
+
+
+def _cmd_profile(args: argparse.Namespace) -> int:
+    from analysis.profile_report import (
+        compare_quintic_ruckig,
+        format_comparison,
+        format_profile,
+        profile_summary,
+    )
+
+    case = load_case(args.config)
+    if args.compare:
+        rows = compare_quintic_ruckig(case, args.target, variant=args.variant, beta=args.beta)
+        print(json.dumps(rows, indent=2) if args.json else format_comparison(rows, args.target))
+        return 0
+    profile = _profile_from_args(args)
+    if args.output:
+        profile.save(args.output, force=args.force)
+    if args.plot:
+        from analysis.plots import plot_profiles, save_figure
+
+        title = (
+            f"{profile.kind} profile, {args.target} (Fig. {4 if args.target == 'prototype' else 5})"
+        )
+        save_figure(plot_profiles({profile.kind: profile}, title), args.plot, force=args.force)
+    print(
+        json.dumps(profile_summary(profile), indent=2, default=str)
+        if args.json
+        else format_profile(profile)
+    )
+    return 0
+
+
+def _cmd_servo_table(args: argparse.Namespace) -> int:
+    from planning.servo import pvt_table, servo_table, write_servo_table
+
+    case = load_case(args.config)
+    drive = case.target(args.target).drive
+    if drive is None:
+        raise ParameterError(
+            f"{args.target}.drive", None, "is needed for a servo table: add a [drive] table"
+        )
+    profile = _profile_from_args(args)
+    if args.format == "csv":
+        table = servo_table(profile, drive, cycle_s=args.cycle)
+    else:
+        table = pvt_table(profile, drive, segment_s=args.cycle)
+    path = write_servo_table(table, args.output, force=args.force)
+    extra = (
+        f", largest PVT interpolation error {table.max_interpolation_error_m:.3g} m"
+        if args.format == "pvt"
+        else ""
+    )
+    print(
+        f"wrote {path}: {table.rows} rows every {table.cycle_s:g} s, peak motor speed "
+        f"{table.peak_motor_speed_rpm:.1f} rpm of {drive.motor_speed_limit_rpm:g} rpm{extra}"
+    )
     return 0
 
 
@@ -67,6 +152,49 @@ def _parser() -> argparse.ArgumentParser:
     fmt = p.add_mutually_exclusive_group()
     fmt.add_argument("--json", action="store_true", help="print JSON")
     fmt.add_argument("--markdown", action="store_true", help="print a Markdown table")
+
+    def profile_options(p: argparse.ArgumentParser, *, default_target: str) -> None:
+        p.add_argument(
+            "--kind", default="quintic", help="quintic, ruckig or a saved profile FILE.json"
+        )
+        p.add_argument("--target", choices=("prototype", "model"), default=default_target)
+        p.add_argument(
+            "--variant",
+            choices=("eq51", "table6", "direct"),
+            default="eq51",
+            help="the model's quintic: Eq. (51) with Table 2 (eq51), the inputs behind Table 6 "
+            "(table6), or planned at Table 2's limits (direct)",
+        )
+        p.add_argument(
+            "--beta", type=_beta, default=1 / 6, help="quintic's β in [0, 0.5] (default 1/6)"
+        )
+        p.add_argument(
+            "--jerk",
+            type=float,
+            default=None,
+            metavar="J",
+            help="ruckig's jerk limit [m/s³] (default: the quintic's peak jerk)",
+        )
+        p.add_argument("--force", action="store_true", help="replace existing output files")
+
+    p = command(
+        "profile", "a movement profile: regions, ride metrics, plot (Figs. 4-5)", _cmd_profile
+    )
+    profile_options(p, default_target="prototype")
+    p.add_argument("--compare", action="store_true", help="quintic against ruckig at equal limits")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--plot", metavar="FILE.png", help="draw p, v, a, j")
+    p.add_argument(
+        "-o", "--output", metavar="FILE.json", help="save the profile for later commands"
+    )
+
+    p = command("servo-table", "servo setpoints (cyclic CSV or PVT) for a drive", _cmd_servo_table)
+    profile_options(p, default_target="model")
+    p.add_argument(
+        "--cycle", type=float, default=1e-3, help="cycle or PVT segment time [s] (default 0.001)"
+    )
+    p.add_argument("--format", choices=("csv", "pvt"), default="csv")
+    p.add_argument("-o", "--output", required=True, metavar="FILE")
     return parser
 
 

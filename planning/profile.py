@@ -140,36 +140,46 @@ class PiecewiseProfile:
         return self.end_position_m - self.start_position_m
 
     # -- numeric evaluation -------------------------------------------------------------
-    def _quantity(self, order: int, t: np.ndarray) -> np.ndarray:
-        t = np.asarray(t, dtype=float)
-        flat = t.ravel()
+    def _locate(self, flat: np.ndarray) -> tuple:
+        """Where each time falls: contiguous slices for sorted times, indices otherwise."""
+        breaks = self.breakpoints_s
+        before, after = flat < breaks[0], flat > breaks[-1]
+        if flat.size < 2 or np.all(flat[1:] >= flat[:-1]):
+            lo = np.searchsorted(flat, breaks[0], side="left")
+            hi = np.searchsorted(flat, breaks[-1], side="right")
+            edges = np.clip(np.searchsorted(flat, breaks[1:-1], side="left"), lo, hi)
+            return before, after, np.concatenate(([lo], edges, [hi])), None
+        inside = ~(before | after)
+        idx = np.searchsorted(breaks, flat[inside], side="right") - 1
+        idx = np.clip(idx, 0, self.region_count - 1)
+        return before, after, inside, idx
+
+    def _evaluate(self, order: int, flat: np.ndarray, where: tuple) -> np.ndarray:
+        before, after, bounds_or_inside, idx = where
         out = np.empty_like(flat)
         c = self._derivatives[order]
         breaks = self.breakpoints_s
-        rest = (self.start_position_m, self.end_position_m) if order == 0 else (0.0, 0.0)
-        before, after = flat < breaks[0], flat > breaks[-1]
-        out[before], out[after] = rest
-        inside = ~(before | after)
-        if np.all(np.diff(flat) >= 0):  # sorted: each region is a contiguous slice
-            edges = np.searchsorted(flat, breaks[1:-1], side="left")
-            lo = np.searchsorted(flat, breaks[0], side="left")
-            hi = np.searchsorted(flat, breaks[-1], side="right")
-            bounds = np.concatenate(([lo], np.clip(edges, lo, hi), [hi]))
+        out[before], out[after] = (
+            (self.start_position_m, self.end_position_m) if order == 0 else (0.0, 0.0)
+        )
+        if idx is None:
+            bounds = bounds_or_inside
             for i in range(self.region_count):
                 s = slice(bounds[i], bounds[i + 1])
                 if s.stop > s.start:
                     out[s] = _horner(c[i], flat[s] - breaks[i])
         else:
-            idx = np.clip(
-                np.searchsorted(breaks, flat[inside], side="right") - 1, 0, self.region_count - 1
-            )
-            tau = flat[inside] - breaks[idx]
-            ci = c[idx]
-            acc = ci[:, -1].copy()
-            for k in range(ci.shape[1] - 2, -1, -1):
-                acc = acc * tau + ci[:, k]
-            out[inside] = acc
-        return out.reshape(t.shape)
+            tau = flat[bounds_or_inside] - breaks[idx]
+            acc = c[idx, -1]
+            for k in range(c.shape[1] - 2, -1, -1):
+                acc = acc * tau + c[idx, k]
+            out[bounds_or_inside] = acc
+        return out
+
+    def _quantity(self, order: int, t: np.ndarray) -> np.ndarray:
+        t = np.asarray(t, dtype=float)
+        flat = t.ravel()
+        return self._evaluate(order, flat, self._locate(flat)).reshape(t.shape)
 
     def position(self, t: np.ndarray | float) -> np.ndarray:
         """p(t) [m]."""

@@ -27,3 +27,46 @@ def test_reproduce_formats(capsys):
     assert capsys.readouterr().out.startswith("| source |")
     assert main(["reproduce"]) == 0
     assert "printed values reproduced" in capsys.readouterr().out
+
+
+def test_profile_text_and_json(capsys, tmp_path):
+    assert main(["profile"]) == 0
+    out = capsys.readouterr().out
+    assert "150 m in 38 s" in out and "0.84375" in out
+    assert main(["profile", "--target", "model", "--variant", "table6", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert abs(data["position_coefficients"][0][4] - 8277) < 0.5  # Table 6, C4 of region 1
+
+
+def test_profile_compare_ruckig_never_slower(capsys):
+    assert main(["profile", "--compare", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    quintic = rows[0]["flight_time_s"]
+    assert rows[0]["flight_time_s"] == 38.0
+    assert all(r["flight_time_s"] <= quintic for r in rows[1:])
+    assert not any(r["slower_than_quintic"] for r in rows)
+
+
+def test_profile_saved_and_fed_back(capsys, tmp_path):
+    path = tmp_path / "p.json"
+    plot = tmp_path / "p.png"
+    assert main(["profile", "--kind", "ruckig", "-o", str(path), "--plot", str(plot)]) == 0
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    capsys.readouterr()
+    out = tmp_path / "servo.csv"
+    assert main(["servo-table", "--kind", str(path), "--target", "prototype", "-o", str(out)]) == 0
+    assert "rows every 0.001 s" in capsys.readouterr().out
+    header = out.read_text().splitlines()[0]
+    assert header == (
+        "time_s,position_m,velocity_m_s,acceleration_m_s2,jerk_m_s3,motor_angle_rad,"
+        "motor_speed_rpm,motor_position_counts"
+    )
+    assert main(["servo-table", "--kind", str(path), "--target", "prototype", "-o", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err
+
+
+def test_servo_table_bad_cycle_is_one_line(capsys, tmp_path):
+    code = main(["servo-table", "--cycle", "0.1", "-o", str(tmp_path / "x.csv")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "cycle_s = 0.1" in err[0]
+    assert not (tmp_path / "x.csv").exists()

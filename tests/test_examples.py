@@ -38,3 +38,11 @@ def test_01_design_scaled_model_paper_band():
 def test_01_design_scaled_model_other_band():
     out = run("01_design_scaled_model.py", "--thickness-mm", "0.2", "--density", "8900")
     assert "band: ρ = 0.0226" in out  # 8900 x 12.7e-3 x 0.2e-3 kg/m
+
+
+def test_02_servo_table_for_model(tmp_path):
+    out = run("02_servo_table_for_model.py", str(tmp_path))
+    assert "peak motor speed 1036.7 rpm" in out  # 3.528 m/s on a 65 mm pulley
+    lines = (tmp_path / "model_servo_1ms.csv").read_text().splitlines()
+    assert len(lines) == 1 + 792  # 0.7904 s at 1 ms, both ends included
+    assert (tmp_path / "model_pvt_10ms.csv").exists()

@@ -1,0 +1,50 @@
+"""Figures of the paper, drawn with matplotlib (only ``analysis`` imports it)."""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Mapping
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from planning.profile import PiecewiseProfile
+from symbolic.files import check_writable, write_bytes_atomic
+
+__all__ = ["plot_profiles", "save_figure"]
+
+
+def save_figure(fig: plt.Figure, path: str | Path, *, force: bool = False) -> Path:
+    """Save a figure as PNG, whole or not at all; an existing file needs ``force``."""
+    check_writable(path, force=force)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    return write_bytes_atomic(path, buffer.getvalue(), force=force)
+
+
+def plot_profiles(profiles: Mapping[str, PiecewiseProfile], title: str = "") -> plt.Figure:
+    """Position, velocity, acceleration and jerk over time (Figs. 4 and 5), overlaid."""
+    fig, axes = plt.subplots(4, 1, figsize=(7.0, 8.5), sharex=True)
+    end = max(p.end_time_s for p in profiles.values())
+    t = np.linspace(0.0, end, 4001)
+    labels = ("position p [m]", "velocity v [m/s]", "acceleration a [m/s²]", "jerk j [m/s³]")
+    for name, profile in profiles.items():
+        s = profile.sample(t)
+        for ax, y in zip(
+            axes, (s.position_m, s.velocity_m_s, s.acceleration_m_s2, s.jerk_m_s3), strict=True
+        ):
+            ax.plot(t, y, label=name, lw=1.4)
+    for ax, label in zip(axes, labels, strict=True):
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    axes[-1].set_xlabel("time t [s]")
+    axes[0].legend(loc="lower right", fontsize="small")
+    if title:
+        axes[0].set_title(title)
+    fig.align_ylabels(axes)
+    return fig

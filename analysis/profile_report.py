@@ -1,0 +1,117 @@
+"""What ``hoistcable profile`` shows: the regions of a profile, its ride metrics and the
+comparison of the quintic with ruckig at equal limits."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from planning.catalog import named_profile
+from planning.metrics import ride_metrics
+from planning.profile import PiecewiseProfile
+from symbolic.parameters import Case
+from symbolic.scaling import Similarity
+
+__all__ = [
+    "COMFORT_JERK_M_S3",
+    "compare_quintic_ruckig",
+    "format_comparison",
+    "format_profile",
+    "profile_summary",
+]
+
+COMFORT_JERK_M_S3 = 1.5  # passenger limit of Sec. 1
+
+
+def profile_summary(profile: PiecewiseProfile) -> dict[str, Any]:
+    """Regions, metrics and the planner's notes as plain data."""
+    return {
+        "kind": profile.kind,
+        "duration_s": profile.duration_s,
+        "travel_m": profile.travel_m,
+        "breakpoints_s": profile.breakpoints_s.tolist(),
+        "position_coefficients": profile.coefficients.tolist(),
+        "metrics": ride_metrics(profile).as_dict(),
+        "infinite_jerk": profile.infinite_jerk,
+        "info": dict(profile.info),
+    }
+
+
+def _num(x: float, digits: int = 5) -> str:
+    return "inf" if math.isinf(x) else f"{x:.{digits}g}"
+
+
+def format_profile(profile: PiecewiseProfile) -> str:
+    out = [f"{profile.kind} profile: {profile.travel_m:.6g} m in {profile.duration_s:.6g} s"]
+    header = "region   t_end [s]  " + "".join(
+        f"{'C' + str(n):>13}" for n in range(profile.degree + 1)
+    )
+    out += [header, "-" * len(header)]
+    for i in range(profile.region_count):
+        row = "".join(f"{_num(c, 6):>13}" for c in profile.coefficients[i])
+        out.append(f"{i + 1:>6}  {profile.breakpoints_s[i + 1]:>10.6g}  {row}")
+    m = ride_metrics(profile)
+    out += [
+        "",
+        f"flight time {_num(m.flight_time_s)} s, peak |v| {_num(m.peak_velocity_m_s)} m/s, "
+        f"|a| {_num(m.peak_acceleration_m_s2)} m/s², |j| {_num(m.peak_jerk_m_s3)} m/s³",
+        f"RMS jerk {_num(m.rms_jerk_m_s3)} m/s³, largest jerk jump "
+        f"{_num(m.largest_jerk_jump_m_s3)} m/s³, "
+        f"time at >= 95 % of v_max {_num(m.time_near_max_velocity_s)} s",
+    ]
+    out += [f"note: {n}" for n in profile.info.get("notes", [])]
+    return "\n".join(out)
+
+
+def compare_quintic_ruckig(
+    case: Case, target: str, *, variant: str = "eq51", beta: float = 1 / 6
+) -> list[dict[str, Any]]:
+    """The quintic beside ruckig at the quintic's own peak jerk and at the comfort jerk
+    (1.5 m/s³ for the prototype, scaled by Eq. 51 for the model)."""
+    quintic = named_profile(case, "quintic", target, variant=variant, beta=beta)
+    comfort = COMFORT_JERK_M_S3
+    if target == "model":
+        comfort = Similarity.between(case.prototype, case.model).to_model("jerk", comfort)
+    rows = [("quintic", quintic)]
+    for label, jerk in (
+        ("ruckig, quintic's peak jerk", quintic.peak_jerk_m_s3),
+        ("ruckig, comfort jerk", comfort),
+    ):
+        rows.append(
+            (
+                label,
+                named_profile(
+                    case, "ruckig", target, variant=variant, beta=beta, max_jerk_m_s3=jerk
+                ),
+            )
+        )
+    table = []
+    for label, profile in rows:
+        m = ride_metrics(profile)
+        table.append(
+            {
+                "profile": label,
+                **m.as_dict(),
+                "jerk_limit_m_s3": profile.info.get("max_jerk_m_s3") or quintic.peak_jerk_m_s3,
+                "slower_than_quintic": profile.duration_s > quintic.duration_s * (1 + 1e-12),
+            }
+        )
+    return table
+
+
+def format_comparison(rows: list[dict[str, Any]], target: str) -> str:
+    header = (
+        f"{'profile':30}{'T [s]':>10}{'|v| [m/s]':>11}{'|a| [m/s²]':>12}{'|j| [m/s³]':>12}"
+        f"{'RMS j':>10}{'max j jump':>12}"
+    )
+    out = [f"Quintic against ruckig, {target}, at equal v and a limits", header, "-" * len(header)]
+    for r in rows:
+        out.append(
+            f"{r['profile']:30}{_num(r['flight_time_s'], 6):>10}{_num(r['peak_velocity_m_s']):>11}"
+            f"{_num(r['peak_acceleration_m_s2']):>12}{_num(r['peak_jerk_m_s3']):>12}"
+            f"{_num(r['rms_jerk_m_s3'], 4):>10}{_num(r['largest_jerk_jump_m_s3'], 4):>12}"
+        )
+    slower = [r["profile"] for r in rows if r["slower_than_quintic"]]
+    out.append("ruckig is never slower than the quintic." if not slower else f"SLOWER: {slower}")
+    out.append("The quintic's jerk is continuous; ruckig's jumps by its full limit.")
+    return "\n".join(out)
