@@ -13,7 +13,8 @@ from symbolic.config import load_case
 from symbolic.errors import HoistcableError, ParameterError
 
 if TYPE_CHECKING:
-    pass
+    from planning.profile import PiecewiseProfile
+    from symbolic.parameters import Case
 
 __all__ = ["main"]
 
@@ -48,13 +49,15 @@ def _beta(text: str) -> float:
         ) from None
 
 
-def _profile_from_args(args: argparse.Namespace):
+def _profile_from_args(
+    args: argparse.Namespace, case: Case, target: str | None = None
+) -> PiecewiseProfile:
     from planning.catalog import named_profile
 
     return named_profile(
-        load_case(args.config),
+        case,
         args.kind,
-        args.target,
+        target or args.target,
         variant=args.variant,
         beta=args.beta,
         max_jerk_m_s3=args.jerk,
@@ -74,7 +77,7 @@ def _cmd_profile(args: argparse.Namespace) -> int:
         rows = compare_quintic_ruckig(case, args.target, variant=args.variant, beta=args.beta)
         print(json.dumps(rows, indent=2) if args.json else format_comparison(rows, args.target))
         return 0
-    profile = _profile_from_args(args)
+    profile = _profile_from_args(args, case)
     if args.output:
         profile.save(args.output, force=args.force)
     if args.plot:
@@ -101,7 +104,7 @@ def _cmd_servo_table(args: argparse.Namespace) -> int:
         raise ParameterError(
             f"{args.target}.drive", None, "is needed for a servo table: add a [drive] table"
         )
-    profile = _profile_from_args(args)
+    profile = _profile_from_args(args, case)
     if args.format == "csv":
         table = servo_table(profile, drive, cycle_s=args.cycle)
     else:
@@ -116,6 +119,36 @@ def _cmd_servo_table(args: argparse.Namespace) -> int:
         f"wrote {path}: {table.rows} rows every {table.cycle_s:g} s, peak motor speed "
         f"{table.peak_motor_speed_rpm:.1f} rpm of {drive.motor_speed_limit_rpm:g} rpm{extra}"
     )
+    return 0
+
+
+def _cmd_tension(args: argparse.Namespace) -> int:
+    from analysis.tension_study import tension_study
+
+    case = load_case(args.config)
+    profile = _profile_from_args(args, case)
+    study = tension_study(case.target(args.target), profile, friction_coefficient=args.mu)
+    if args.plot:
+        from analysis.plots import plot_tensions, save_figure
+
+        panels = {}
+        for target, letter in (("prototype", "a"), ("model", "b")):
+            shown = study
+            if target != args.target:
+                shown = tension_study(case.target(target), _profile_from_args(args, case, target))
+            panels[f"({letter}) {target}, {profile.kind} profile"] = shown
+        save_figure(plot_tensions(panels), args.plot, force=args.force)
+    if args.json:
+        print(json.dumps(study.summary(), indent=2))
+    else:
+        print(f"Tensions of the {args.target} under the {profile.kind} profile (Sec. 5)")
+        for key, value in study.figures.items():
+            shown = (
+                ", ".join(f"{v:.5g}" for v in value) if isinstance(value, list) else f"{value:.6g}"
+            )
+            print(f"  {key:42} {shown}")
+        for warning in study.warnings:
+            print(f"warning: {warning}", file=sys.stderr)
     return 0
 
 
@@ -161,9 +194,9 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument(
             "--variant",
             choices=("eq51", "table6", "direct"),
-            default="eq51",
-            help="the model's quintic: Eq. (51) with Table 2 (eq51), the inputs behind Table 6 "
-            "(table6), or planned at Table 2's limits (direct)",
+            default="table6",
+            help="the model's quintic: the inputs behind Table 6 (table6, default), Eq. (51) with "
+            "Tables 1-2 (eq51; travels 1.8 mm too far), or planned at Table 2's limits (direct)",
         )
         p.add_argument(
             "--beta", type=_beta, default=1 / 6, help="quintic's β in [0, 0.5] (default 1/6)"
@@ -187,6 +220,21 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument(
         "-o", "--output", metavar="FILE.json", help="save the profile for later commands"
     )
+
+    p = command(
+        "tension",
+        "tensions at the top of the car and around the band loop (Sec. 5, Fig. 3)",
+        _cmd_tension,
+    )
+    profile_options(p, default_target="prototype")
+    p.add_argument(
+        "--mu",
+        type=float,
+        default=None,
+        help="band-pulley friction coefficient to check slip against",
+    )
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--plot", metavar="FILE.png", help="draw Fig. 3")
 
     p = command("servo-table", "servo setpoints (cyclic CSV or PVT) for a drive", _cmd_servo_table)
     profile_options(p, default_target="model")

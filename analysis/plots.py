@@ -15,7 +15,7 @@ import numpy as np
 from planning.profile import PiecewiseProfile
 from symbolic.files import check_writable, write_bytes_atomic
 
-__all__ = ["plot_profiles", "save_figure"]
+__all__ = ["plot_profiles", "plot_tensions", "save_figure"]
 
 
 def save_figure(fig: plt.Figure, path: str | Path, *, force: bool = False) -> Path:
@@ -47,4 +47,26 @@ def plot_profiles(profiles: Mapping[str, PiecewiseProfile], title: str = "") -> 
     if title:
         axes[0].set_title(title)
     fig.align_ylabels(axes)
+    return fig
+
+
+def plot_tensions(studies: Mapping[str, object]) -> plt.Figure:
+    """Tension at the top of the car over the movement (Fig. 3): one panel per study, the
+    constant-velocity tension dashed."""
+    fig, axes = plt.subplots(len(studies), 1, figsize=(7.0, 3.2 * len(studies)), squeeze=False)
+    for ax, (label, study) in zip(axes[:, 0], studies.items(), strict=True):
+        ax.plot(study.time_s, study.top_of_car_N, lw=1.5, label="T0a, under the profile")
+        ax.plot(
+            study.time_s,
+            study.top_of_car_constant_velocity_N,
+            "--",
+            lw=1.0,
+            label="T0v, constant velocity",
+        )
+        ax.set_title(label)
+        ax.set_xlabel("time t [s]")
+        ax.set_ylabel("tension at the top of the car [N]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize="small")
+    fig.tight_layout()
     return fig

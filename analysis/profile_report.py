@@ -64,7 +64,7 @@ def format_profile(profile: PiecewiseProfile) -> str:
 
 
 def compare_quintic_ruckig(
-    case: Case, target: str, *, variant: str = "eq51", beta: float = 1 / 6
+    case: Case, target: str, *, variant: str = "table6", beta: float = 1 / 6
 ) -> list[dict[str, Any]]:
     """The quintic beside ruckig at the quintic's own peak jerk and at the comfort jerk
     (1.5 m/s³ for the prototype, scaled by Eq. 51 for the model)."""

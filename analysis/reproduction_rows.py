@@ -2,16 +2,21 @@
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import math
 from collections.abc import Callable, Iterator
 
 from analysis.reproduction import Row, printed_tolerance, register
+from analysis.tension_study import tension_study
+from planning.catalog import named_profile
 from planning.profile import PiecewiseProfile
 from planning.quintic import quintic_for
 from planning.scaled import TABLE6_EFFECTIVE_PULLEY_DIAMETER_M, model_profile, table6_similarity
 from symbolic.parameters import Band, Case, Drive, Elevator
 from symbolic.pigroups import pi7, pi8, pi9
 from symbolic.scaling import fully_scaled_design, practical_design
+from symbolic.tension import BandLoopTensions
 
 
 def _fully_scaled(case: Case) -> Elevator:
@@ -460,4 +465,206 @@ def sec_6() -> Iterator[Row]:
             f"{_prototype_quintic(c).peak_jerk_m_s3:.4f}"
             " m/s^3 (Eqs. 39, 48) is 44 % under the 1.5 m/s^3 of Sec. 1."
         ),
+    )
+
+
+# -- Sec. 5: tensions ---------------------------------------------------------------------
+
+
+@functools.lru_cache(maxsize=8)
+def _tension_figures(case: Case, target: str, car_friction_N: float | None = None) -> dict:
+    system = case.target(target)
+    if car_friction_N is not None:
+        loop = dataclasses.replace(system.band_loop, car_friction_N=car_friction_N)
+        system = dataclasses.replace(system, band_loop=loop)
+    profile = named_profile(case, "quintic", target)
+    return tension_study(system, profile).figures
+
+
+def _model_figure(key: str, index: int | None = None) -> Callable[[Case], float]:
+    def compute(case: Case) -> float:
+        value = _tension_figures(case, "model")[key]
+        return value if index is None else value[index]
+
+    return compute
+
+
+FE_EXPLANATION = (
+    "That one change reproduces every printed number of Sec. 5.2, given that the paper "
+    "truncates (179.87 N printed 179, 0.957 mm printed 0.95, 13.16 % printed 13.1) and rounds "
+    "the least μ up (0.159 to 0.16); so its calculation most likely used F_e = 6.2 N. The "
+    "project keeps Table 3's inputs."
+)
+
+
+def _fe_note(key: str, index: int | None, printed: str, what: str = "") -> Callable[[Case], str]:
+    """The note of a Sec. 5.2 row: empty where the row agrees, else the value that the car
+    friction F_e = F_g = 6.2 N gives."""
+
+    def pick(figures: dict) -> float:
+        value = figures[key]
+        return value if index is None else value[index]
+
+    def note(case: Case) -> str:
+        loop = case.model.band_loop
+        ours = pick(_tension_figures(case, "model"))
+        if abs(ours - float(printed)) <= printed_tolerance(printed) and not what:
+            return ""
+        alt = pick(_tension_figures(case, "model", loop.guide_friction_N))
+        return (
+            f"{what} With the car friction F_e = {loop.guide_friction_N:g} N (= F_g) instead of "
+            f"Table 3's {loop.car_friction_N:g} N, the same computation gives {alt:.4g}. "
+            + FE_EXPLANATION
+        ).strip()
+
+    return note
+
+
+def _delta_lt_note(case: Case) -> str:
+    loop = BandLoopTensions(case.model)
+    uniform = (
+        case.model.elevator.nominal_tension_N
+        * loop.total_length_m
+        / case.model.band_loop.axial_stiffness_N
+    )
+    return _fe_note("total_elongation_mm", None, "0.95")(case) + (
+        f" (The stretch of the loop at a uniform T0m, T0m l_t/(EA)m = {uniform * 1e3:.4f} mm, "
+        "also rounds to 0.95.)"
+    )
+
+
+def _mu_note(case: Case) -> str:
+    phi = case.model.band_loop.motor_wrap_angle_rad
+    printed = math.log(179 / 123) / phi
+    return _fe_note("required_friction_coefficient", None, "0.16", "μ = ln(T7/T8)/φ (Eq. 35).")(
+        case
+    ) + (f" The paper's own T7 = 179 N and T8 = 123 N give μ = {printed:.4f}.")
+
+
+@register
+def sec_5() -> Iterator[Row]:
+    """Sec. 5: the prototype cable (5.1) and the model's band loop (5.2), under the quintic."""
+
+    def proto(key: str) -> Callable[[Case], float]:
+        return lambda c: _tension_figures(c, "prototype")[key]
+
+    yield Row(
+        "Sec. 5.1",
+        "T0a at maximum acceleration, t = 1.33 s",
+        "N",
+        "7981",
+        proto("max_acceleration_T0a_N"),
+    )
+    yield Row(
+        "Sec. 5.1",
+        "T1a at maximum acceleration, t = 1.33 s",
+        "N",
+        "9793",
+        proto("max_acceleration_T1a_N"),
+        lambda c: (
+            f"T0a + ρp l (g + a) = {_tension_figures(c, 'prototype')['max_acceleration_T1a_N']:.2f} N "
+            "with l = 171 − 0.2 m at t1: the paper truncates."
+        ),
+    )
+    yield Row(
+        "Sec. 5.1",
+        "T0a at maximum deceleration, t = 36.67 s",
+        "N",
+        "6847",
+        proto("max_deceleration_T0a_N"),
+    )
+    yield Row(
+        "Sec. 5.1",
+        "T1a at maximum deceleration, t = 36.67 s",
+        "N",
+        "7040",
+        proto("max_deceleration_T1a_N"),
+    )
+    yield Row(
+        "Sec. 5.1",
+        "tension change under acceleration",
+        "%",
+        "7.6",
+        proto("acceleration_change_percent"),
+    )
+    yield Row(
+        "Sec. 5.2",
+        "m_l, linear inertia of one pulley (Eq. 31)",
+        "kg",
+        "0.085",
+        lambda c: c.model.band_loop.pulley_linear_inertia_kg,
+        lambda c: (
+            f"½ π r² w ρ = {c.model.band_loop.pulley_linear_inertia_kg:.5f} kg for r = 0.032 m, "
+            "w = 0.019 m, 2800 kg/m^3: the paper truncates (0.086 kg rounded). The project "
+            "uses the computed value."
+        ),
+    )
+    yield Row(
+        "Sec. 5.2",
+        "total elongation Δl_t of the loop",
+        "mm",
+        "0.95",
+        _model_figure("total_elongation_mm"),
+        _delta_lt_note,
+    )
+    yield Row(
+        "Sec. 5.2",
+        "T0v at the start (strain-gauge condition)",
+        "N",
+        "144",
+        _model_figure("top_of_car_constant_velocity_start_N"),
+    )
+    yield Row(
+        "Sec. 5.2",
+        "T0v at the end position, l = 0.31 m",
+        "N",
+        "141.4",
+        _model_figure("top_of_car_constant_velocity_end_N"),
+        _fe_note(
+            "top_of_car_constant_velocity_end_N",
+            None,
+            "141.4",
+            "Eq. (21), derived anew from Eq. (20) and the constant Δl_t, matches the printed form "
+            "(whose bracket before (m_em + ρ l7) is unbalanced) to 1e-12.",
+        ),
+    )
+    for key, name, printed, index in (
+        ("region2_change_percent", "smallest tension increase in region 2", "12.4", 0),
+        ("region2_change_percent", "largest tension increase in region 2", "13.1", 1),
+        ("region6_change_percent", "smallest tension decrease in region 6", "-20.4", 1),
+        ("region6_change_percent", "largest tension decrease in region 6", "-21.1", 0),
+        ("region4_top_of_car_N", "T0a at the start of region 4", "143.6", 0),
+        ("region4_top_of_car_N", "T0a at the end of region 4", "141.7", 1),
+    ):
+        yield Row(
+            "Sec. 5.2, Fig. 3b",
+            name,
+            "%" if "percent" in key else "N",
+            printed,
+            _model_figure(key, index),
+            _fe_note(key, index, printed),
+        )
+    yield Row(
+        "Sec. 5.2",
+        "T7 at the start of region 2 (peak T7/T8)",
+        "N",
+        "179",
+        _model_figure("peak_ratio_T7_N"),
+        _fe_note("peak_ratio_T7_N", None, "179"),
+    )
+    yield Row(
+        "Sec. 5.2",
+        "T8 at the start of region 2 (peak T7/T8)",
+        "N",
+        "123",
+        _model_figure("peak_ratio_T8_N"),
+        _fe_note("peak_ratio_T8_N", None, "123"),
+    )
+    yield Row(
+        "Sec. 5.2, Eq. (35)",
+        "least friction coefficient against band slip",
+        "-",
+        "0.16",
+        _model_figure("required_friction_coefficient"),
+        _mu_note,
     )

@@ -29,7 +29,7 @@ def named_profile(
     kind: str = "quintic",
     target: str = "prototype",
     *,
-    variant: str = "eq51",
+    variant: str = "table6",
     beta: float = PAPER_BETA,
     max_jerk_m_s3: float | None = None,
 ) -> PiecewiseProfile:
@@ -37,7 +37,9 @@ def named_profile(
     ``target``.
 
     The model's quintic is the prototype's scaled by Eq. (51) (``variant``, see
-    :mod:`planning.scaled`). ruckig gets the quintic's peak |v| and |a| and, unless
+    :mod:`planning.scaled`). The default ``table6`` is what the paper ran, and it travels
+    exactly the model's 2.2 m; ``eq51`` with Tables 1-2 travels 2.2018 m, 1.8 mm past the
+    model's l_end, because l0m/l0p = 2.51/171 is not the travel ratio 2.2/150. ruckig gets the quintic's peak |v| and |a| and, unless
     ``max_jerk_m_s3`` is given, its peak jerk: the same limits, so the two compare fairly.
     """
     if target not in TARGETS:

@@ -14,7 +14,16 @@ from typing import Any
 
 from symbolic.errors import ParameterError
 
-__all__ = ["Band", "BandLoop", "Case", "Disturbance", "Drive", "Elevator", "System"]
+__all__ = [
+    "Band",
+    "BandLoop",
+    "Case",
+    "Counterweight",
+    "Disturbance",
+    "Drive",
+    "Elevator",
+    "System",
+]
 
 
 def _param(unit: str, rule: str = "positive", *, default: Any = None, doc: str = "") -> Any:
@@ -174,6 +183,17 @@ class BandLoop(_Checked):
 
 
 @dataclass(frozen=True, kw_only=True)
+class Counterweight(_Checked):
+    """Counterweight side of the prototype (Fig. 1, Eq. 17); not given in the paper: one
+    sixth of the counterweight mass, the cable span l_h between drive and idler sheaves,
+    and the counterweight rope length l_cw when the car is at its start."""
+
+    mass_kg: float = _param("kg")
+    sheave_span_m: float = _param("m")
+    rope_length_at_start_m: float = _param("m")
+
+
+@dataclass(frozen=True, kw_only=True)
 class Band(_Checked):
     """A flat band of rectangular section (Sec. 4): a band bends about its thin axis, so its
     I = w h³/12 is far smaller than a round cable's of the same mass (Eq. 10)."""
@@ -208,6 +228,7 @@ class System:
     drive: Drive | None = None
     band_loop: BandLoop | None = None
     band: Band | None = None
+    counterweight: Counterweight | None = None
 
     def __post_init__(self) -> None:
         offset = self.disturbance.particle_offset_m

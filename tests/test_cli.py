@@ -70,3 +70,14 @@ def test_servo_table_bad_cycle_is_one_line(capsys, tmp_path):
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "cycle_s = 0.1" in err[0]
     assert not (tmp_path / "x.csv").exists()
+
+
+def test_tension_json_and_plot(capsys, tmp_path):
+    plot = tmp_path / "fig3.png"
+    assert (
+        main(["tension", "--target", "model", "--json", "--mu", "0.12", "--plot", str(plot)]) == 0
+    )
+    captured = capsys.readouterr()
+    data = json.loads(captured.out)
+    assert data["figures"]["top_of_car_constant_velocity_start_N"] == 144.0
+    assert data["warnings"] and plot.read_bytes()[:4] == b"\x89PNG"
