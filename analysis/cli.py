@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING
 
 from symbolic.config import load_case
 from symbolic.errors import HoistcableError, ParameterError
+from symbolic.files import check_writable, write_text_atomic
 
 if TYPE_CHECKING:
     from planning.profile import PiecewiseProfile
@@ -152,6 +153,102 @@ def _cmd_tension(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    from planning.motion import car_motion
+    from symbolic.simulation import simulate
+
+    case = load_case(args.config)
+    system = case.target(args.target)
+    profile = _profile_from_args(args, case)
+    if args.output:
+        check_writable(args.output, force=args.force)
+    _progress(f"simulating the {args.target}, n = {args.modes}, {profile.duration_s:.4g} s ...")
+    result = simulate(
+        system,
+        car_motion(profile, system.elevator.initial_length_m),
+        profile.end_time_s,
+        modes=args.modes,
+        intervals=args.intervals,
+    )
+    if args.output:
+        columns = {
+            "time_s": result.time_s,
+            "length_m": result.length_m,
+            "particle_displacement_m": result.particle_displacement_m,
+            "particle_velocity_m_s": result.particle_material_velocity_m_s,
+            "particle_local_velocity_m_s": result.particle_local_velocity_m_s,
+            "energy_J": result.energy_J,
+            "top_of_car_tension_N": result.top_of_car_tension_N,
+        }
+        lines = [",".join(columns)] + [
+            ",".join(f"{c[k]:.10g}" for c in columns.values()) for k in range(result.time_s.size)
+        ]
+        write_text_atomic(args.output, "\n".join(lines) + "\n", force=args.force)
+    if args.plot:
+        from analysis.plots import plot_simulation, save_figure
+
+        title = f"{args.target}, {profile.kind} profile, n = {args.modes}"
+        save_figure(plot_simulation(result, title), args.plot, force=args.force)
+    summary = {
+        "target": args.target,
+        "modes": args.modes,
+        "energy_start_J": float(result.energy_J[0]),
+        "energy_end_J": float(result.energy_J[-1]),
+        "energy_max_J": float(result.energy_J.max()),
+        "peak_particle_displacement_m": float(abs(result.particle_displacement_m).max()),
+        "particle_offset_m": result.particle_offset_m,
+        "stats": result.stats,
+    }
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        print(
+            f"{args.target}, n = {args.modes}: energy {summary['energy_start_J']:.5g} J -> "
+            f"{summary['energy_end_J']:.5g} J (max {summary['energy_max_J']:.5g} J); peak displacement "
+            f"of the particle {result.particle_offset_m:g} m above the car "
+            f"{summary['peak_particle_displacement_m']:.4g} m; {result.stats['nsteps']} CVODES steps, "
+            f"{result.stats['wall_time_s']:.2f} s"
+        )
+    return 0
+
+
+def _cmd_frequencies(args: argparse.Namespace) -> int:
+    from analysis.frequency_table import format_frequencies, frequency_table
+
+    case = load_case(args.config)
+    table = frequency_table(case.target(args.target), modes=args.modes, length_m=args.length)
+    print(json.dumps(table, indent=2) if args.json else format_frequencies(table))
+    return 0
+
+
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from analysis.comparison import compare_model_with_prototype
+
+    case = load_case(args.config)
+    if args.plot:
+        check_writable(args.plot, force=args.force)
+    _progress(f"simulating prototype and model with n = {args.modes} ...")
+    comparison = compare_model_with_prototype(case, modes=args.modes, intervals=args.intervals)
+    if args.plot:
+        from analysis.plots import plot_comparison, save_figure
+
+        save_figure(plot_comparison(comparison), args.plot, force=args.force)
+    summary = comparison.summary()
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        print(
+            f"n = {args.modes}: energy error ε = {summary['energy_error_percent']:.3f} % (Eq. 64; paper 9.2 %)\n"
+            f"prototype energy {summary['prototype_energy_start_J']:.5g} J -> {summary['prototype_energy_end_J']:.5g} J; "
+            f"predicted by the model {summary['predicted_energy_start_J']:.5g} J -> {summary['predicted_energy_end_J']:.5g} J"
+        )
+    return 0
+
+
+def _progress(text: str) -> None:
+    print(text, file=sys.stderr, flush=True)
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="hoistcable",
@@ -235,6 +332,39 @@ def _parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--plot", metavar="FILE.png", help="draw Fig. 3")
+
+    p = command("simulate", "the cable's lateral vibration under a profile (CVODES)", _cmd_simulate)
+    profile_options(p, default_target="prototype")
+    p.add_argument(
+        "--modes", type=int, default=30, metavar="N", help="number of trial functions (default 30)"
+    )
+    p.add_argument("--intervals", type=int, default=1000, help="output intervals (default 1000)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("-o", "--output", metavar="FILE.csv", help="write the response as CSV")
+    p.add_argument("--plot", metavar="FILE.png", help="draw displacement, velocity and energy")
+
+    p = command(
+        "frequencies",
+        "string and fixed-fixed beam frequencies (Appendix A, Tables 7-8)",
+        _cmd_frequencies,
+    )
+    p.add_argument("--target", choices=("prototype", "model"), default="prototype")
+    p.add_argument("--modes", type=int, default=5)
+    p.add_argument(
+        "--length", type=float, default=None, metavar="L", help="cable length [m] (default l_end)"
+    )
+    p.add_argument("--json", action="store_true", help="print JSON")
+
+    p = command(
+        "compare",
+        "the model's prediction against the prototype (Fig. 6, ε of Eq. 64)",
+        _cmd_compare,
+    )
+    p.add_argument("--modes", type=int, default=30, metavar="N")
+    p.add_argument("--intervals", type=int, default=1000)
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--plot", metavar="FILE.png", help="draw Fig. 6")
+    p.add_argument("--force", action="store_true", help="replace existing output files")
 
     p = command("servo-table", "servo setpoints (cyclic CSV or PVT) for a drive", _cmd_servo_table)
     profile_options(p, default_target="model")

@@ -15,7 +15,7 @@ import numpy as np
 from planning.profile import PiecewiseProfile
 from symbolic.files import check_writable, write_bytes_atomic
 
-__all__ = ["plot_profiles", "plot_tensions", "save_figure"]
+__all__ = ["plot_comparison", "plot_profiles", "plot_simulation", "plot_tensions", "save_figure"]
 
 
 def save_figure(fig: plt.Figure, path: str | Path, *, force: bool = False) -> Path:
@@ -69,4 +69,50 @@ def plot_tensions(studies: Mapping[str, object]) -> plt.Figure:
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize="small")
     fig.tight_layout()
+    return fig
+
+
+def plot_comparison(comparison) -> plt.Figure:
+    """Fig. 6: the prototype's particle displacement, velocity and energy (solid) and the
+    model's prediction at prototype scale (dashed)."""
+    p, m = comparison.prototype, comparison.predicted
+    fig, axes = plt.subplots(3, 1, figsize=(7.0, 8.0), sharex=True)
+    pairs = (
+        (p.particle_displacement_m, m["particle_displacement_m"], "displacement y [m]"),
+        (
+            p.particle_material_velocity_m_s,
+            m["particle_material_velocity_m_s"],
+            "velocity Dy/Dt [m/s]",
+        ),
+        (p.energy_J, m["energy_J"], "energy E [J]"),
+    )
+    for ax, (actual, predicted, label) in zip(axes, pairs, strict=True):
+        ax.plot(p.time_s, actual, "-", lw=1.0, label="prototype")
+        ax.plot(m["time_s"], predicted, "--", lw=1.0, label="predicted by the model")
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize="small", loc="upper right")
+    axes[0].set_title(
+        f"Fig. 6: particle {p.particle_offset_m:g} m above the car, n = {p.modes}, "
+        f"ε = {comparison.energy_error_percent:.2f} %"
+    )
+    axes[-1].set_xlabel("prototype time t [s]")
+    return fig
+
+
+def plot_simulation(result, title: str = "") -> plt.Figure:
+    """Particle displacement, material velocity and energy over time."""
+    fig, axes = plt.subplots(3, 1, figsize=(7.0, 7.0), sharex=True)
+    for ax, y, label in zip(
+        axes,
+        (result.particle_displacement_m, result.particle_material_velocity_m_s, result.energy_J),
+        ("displacement y [m]", "velocity Dy/Dt [m/s]", "energy E [J]"),
+        strict=True,
+    ):
+        ax.plot(result.time_s, y, lw=1.0)
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    axes[-1].set_xlabel("time t [s]")
+    if title:
+        axes[0].set_title(title)
     return fig

@@ -104,7 +104,7 @@ def top_of_car_tension(system: System, length_m: Any, length_ddot_m_s2: Any) -> 
     numbers, arrays or CasADi expressions."""
     if system.band_loop is None:
         return prototype_top_of_car_tension(system.elevator, -length_ddot_m_s2)
-    return BandLoopTensions(system).top_of_car(length_m, -length_ddot_m_s2)
+    return BandLoopTensions(system).tensions(length_m, -length_ddot_m_s2, check=False)[0]
 
 
 class BandLoopTensions:
@@ -210,9 +210,12 @@ class BandLoopTensions:
         dT8 = -self._elongation_sum(length_m, inertia) / self.total_length_m  # zero net stretch
         return [(dT8 + o) * acceleration_m_s2 for o in inertia]
 
-    def tensions(self, length_m: Any, acceleration_m_s2: Any) -> list[Any]:
-        """T_ia = T_iv + ΔT_i at every segment end [N]."""
-        check_car_position(self.elevator, length_m)
+    def tensions(self, length_m: Any, acceleration_m_s2: Any, *, check: bool = True) -> list[Any]:
+        """T_ia = T_iv + ΔT_i at every segment end [N]; numeric l outside [l_end, l0] is an
+        error unless ``check`` is False (the simulator may follow a profile that overshoots
+        l_end slightly, as the literal Eq. 51 profile does by 1.8 mm)."""
+        if check:
+            check_car_position(self.elevator, length_m)
         v = self.constant_velocity(length_m)
         d = self.increments(length_m, acceleration_m_s2)
         return [x + y for x, y in zip(v, d, strict=True)]
