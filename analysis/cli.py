@@ -245,6 +245,24 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_convergence(args: argparse.Namespace) -> int:
+    from analysis.convergence import convergence_study, format_convergence
+
+    try:
+        modes = sorted({int(x) for x in args.modes.split(",")})
+    except ValueError:
+        raise ParameterError(
+            "--modes", args.modes, "must be whole numbers separated by commas"
+        ) from None
+    if not modes or modes[0] < 1:
+        raise ParameterError("--modes", args.modes, "must be whole numbers >= 1")
+    study = convergence_study(
+        load_case(args.config), modes, intervals=args.intervals, progress=_progress
+    )
+    print(json.dumps(study, indent=2) if args.json else format_convergence(study))
+    return 0
+
+
 def _progress(text: str) -> None:
     print(text, file=sys.stderr, flush=True)
 
@@ -365,6 +383,17 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--plot", metavar="FILE.png", help="draw Fig. 6")
     p.add_argument("--force", action="store_true", help="replace existing output files")
+
+    p = command(
+        "convergence",
+        "convergence of energies, displacement and ε in the number of modes",
+        _cmd_convergence,
+    )
+    p.add_argument(
+        "--modes", default="10,20,30,40,60,100,150", help="comma-separated n (default 10,...,150)"
+    )
+    p.add_argument("--intervals", type=int, default=1000)
+    p.add_argument("--json", action="store_true", help="print JSON")
 
     p = command("servo-table", "servo setpoints (cyclic CSV or PVT) for a drive", _cmd_servo_table)
     profile_options(p, default_target="model")

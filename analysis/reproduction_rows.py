@@ -7,6 +7,10 @@ import functools
 import math
 from collections.abc import Callable, Iterator
 
+import numpy as np
+
+from analysis.comparison import compare_model_with_prototype
+from analysis.frequency_table import frequency_table
 from analysis.reproduction import Row, printed_tolerance, register
 from analysis.tension_study import tension_study
 from planning.catalog import named_profile
@@ -667,4 +671,132 @@ def sec_5() -> Iterator[Row]:
         "0.16",
         _model_figure("required_friction_coefficient"),
         _mu_note,
+    )
+
+
+# -- Appendix A: Tables 7 and 8; Sec. 7: ε ---------------------------------------------------
+
+TABLE7 = {
+    "beam": ("1.624", "3.248", "4.872", "6.496", "8.121"),
+    "string": ("1.621", "3.242", "4.863", "6.485", "8.106"),
+    "diff": ("0.2",) * 5,
+}
+TABLE8 = {
+    "beam": ("108.1", "219.1", "335.8", "460.8", "596.2"),
+    "string": ("101.0", "202.0", "303.0", "404.0", "505.0"),
+    "diff": ("6.5", "7.8", "9.8", "12.3", "15.3"),
+}
+_COLUMNS = {"beam": "fixed_beam_Hz", "string": "string_Hz", "diff": "percent_difference"}
+
+
+@functools.lru_cache(maxsize=16)
+def _frequencies(
+    case: Case, target: str, length_m: float | None = None, tension_N: float | None = None
+) -> dict:
+    return frequency_table(case.target(target), modes=5, length_m=length_m, tension_N=tension_N)
+
+
+def _fitted_inputs(case: Case, target: str) -> tuple[float, float]:
+    """(length, tension) that make the string column of Table 7 or 8 exact in the least-squares
+    sense: f_i = i √(T/ρ)/(2l) fixes √(T/ρ)/l; Table 7 keeps l = l_end and solves for T,
+    Table 8 keeps T = T0m and solves for l."""
+    e = case.target(target).elevator
+    printed = TABLE7 if target == "prototype" else TABLE8
+    i = np.arange(1, 6)
+    f1 = float(np.dot(i, [float(x) for x in printed["string"]]) / np.dot(i, i))
+    if target == "prototype":
+        return e.final_length_m, e.linear_density_kg_m * (2 * e.final_length_m * f1) ** 2
+    return math.sqrt(e.nominal_tension_N / e.linear_density_kg_m) / (2 * f1), e.nominal_tension_N
+
+
+def _agreeing(table: dict, printed: dict) -> int:
+    return sum(
+        abs(table[_COLUMNS[col]][k] - float(text)) <= printed_tolerance(text) * (1 + 1e-9)
+        for col, texts in printed.items()
+        for k, text in enumerate(texts)
+    )
+
+
+def _frequency_note(target: str, column: str, mode: int) -> Callable[[Case], str]:
+    printed = TABLE7 if target == "prototype" else TABLE8
+
+    def note(case: Case) -> str:
+        ours = _frequencies(case, target)
+        text = printed[column][mode - 1]
+        if abs(ours[_COLUMNS[column]][mode - 1] - float(text)) <= printed_tolerance(text):
+            return ""
+        l, T = _fitted_inputs(case, target)
+        fitted = _frequencies(case, target, l, T)
+        value = fitted[_COLUMNS[column]][mode - 1]
+        e = case.target(target).elevator
+        beam_dev = max(
+            abs(fitted["fixed_beam_Hz"][k] / float(printed["beam"][k]) - 1) for k in range(5)
+        )
+        if target == "prototype":
+            inputs = (
+                f"T = {T:.0f} N at l = {l:g} m (T/ρ = {T / e.linear_density_kg_m:.0f} m^2/s^2 instead "
+                f"of {e.nominal_tension_N / e.linear_density_kg_m:.0f}; ρ = 1.6 kg/m with T = 7414 N gives "
+                "the same string column but beam differences of 0.13 %, printed 0.1)"
+            )
+            tail = "The printed 0.2 % is (beam − string)/beam rounded."
+        else:
+            inputs = f"l = {l:.4f} m instead of l_end = {e.final_length_m:g} m, with T = {T:g} N,"
+            tail = (
+                "The printed differences are (beam − string)/beam, truncated, and the string "
+                "column is i x 101.0 Hz, multiplied after rounding (404.0, 505.0)."
+            )
+        return (
+            f"Table {'7' if target == 'prototype' else '8'} does not follow from Table "
+            f"{'1' if target == 'prototype' else '2'} at l_end ({_agreeing(ours, printed)} of 15 "
+            f"entries agree). Its string column fixes √(T/ρ)/l: {inputs} gives {value:.5g} here, "
+            f"the string column exactly, the beam column within {beam_dev:.2%}, and "
+            f"{_agreeing(fitted, printed)} of the 15 entries to the printed digits. {tail}"
+        )
+
+    return note
+
+
+@functools.lru_cache(maxsize=4)
+def _comparison_summary(case: Case, modes: int) -> dict:
+    return compare_model_with_prototype(case, modes=modes).summary()
+
+
+def _epsilon_note(case: Case) -> str:
+    finer = _comparison_summary(case, 60)["energy_error_percent"]
+    return (
+        f"ε at the paper's n = 30 with our simulation is {_comparison_summary(case, 30)['energy_error_percent']:.2f} %; "
+        f"it keeps falling with n ({finer:.2f} % at n = 60; the convergence table of "
+        "'hoistcable convergence' goes to n = 150), so the paper's 9.2 % matches our converged "
+        "value and n = 30 is not yet converged for ε. Inputs: prototype quintic (Table 5), "
+        "model under the Table 6 profile, responses converted with Table 2's scales."
+    )
+
+
+@register
+def appendix_a_and_sec_7() -> Iterator[Row]:
+    """Tables 7 and 8 (Appendix A) and the energy error ε of Eq. (64)."""
+    for target, printed, name in (("prototype", TABLE7, "Table 7"), ("model", TABLE8, "Table 8")):
+        for mode in range(1, 6):
+            for column, label, unit in (
+                ("beam", "fixed-fixed beam frequency", "Hz"),
+                ("string", "string frequency", "Hz"),
+                ("diff", "percent difference (beam − string)/beam", "%"),
+            ):
+                yield Row(
+                    name,
+                    f"mode {mode}, {label}",
+                    unit,
+                    printed[column][mode - 1],
+                    lambda c, t=target, col=column, k=mode - 1: _frequencies(c, t)[_COLUMNS[col]][
+                        k
+                    ],
+                    _frequency_note(target, column, mode),
+                )
+    yield Row(
+        "Sec. 7, Eq. (64)",
+        "energy error ε of the model's prediction, n = 30",
+        "%",
+        "9.2",
+        lambda c: _comparison_summary(c, 30)["energy_error_percent"],
+        _epsilon_note,
     )

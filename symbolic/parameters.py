@@ -93,7 +93,9 @@ class Elevator(_Checked):
     max_velocity_m_s: float = _param("m/s", doc="v_max")
     max_acceleration_m_s2: float = _param("m/s^2", doc="a_max")
     bending_stiffness_N_m2: float = _param("N m^2", doc="EI")
-    gravity_m_s2: float = _param("m/s^2", "nonnegative", default=9.81, doc="g (0 for a horizontal cable)")
+    gravity_m_s2: float = _param(
+        "m/s^2", "nonnegative", default=9.81, doc="g (0 for a horizontal cable)"
+    )
     gravity_sign: int = _param("", "sign", default=1, doc="e of Eq. (53)")
 
     def _check_relations(self) -> None:

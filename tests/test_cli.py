@@ -81,3 +81,64 @@ def test_tension_json_and_plot(capsys, tmp_path):
     data = json.loads(captured.out)
     assert data["figures"]["top_of_car_constant_velocity_start_N"] == 144.0
     assert data["warnings"] and plot.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_simulate_csv_and_json(capsys, tmp_path):
+    out = tmp_path / "sim.csv"
+    assert (
+        main(
+            [
+                "simulate",
+                "--target",
+                "model",
+                "--modes",
+                "6",
+                "--intervals",
+                "50",
+                "-o",
+                str(out),
+                "--json",
+            ]
+        )
+        == 0
+    )
+    data = json.loads(capsys.readouterr().out)
+    assert data["energy_end_J"] > data["energy_start_J"] > 0
+    header = out.read_text().splitlines()[0].split(",")
+    assert header[:5] == [
+        "time_s",
+        "length_m",
+        "particle_displacement_m",
+        "particle_velocity_m_s",
+        "particle_local_velocity_m_s",
+    ]
+    assert "energy_J" in header
+    assert len(out.read_text().splitlines()) == 52
+
+
+def test_frequencies_json(capsys):
+    assert main(["frequencies", "--target", "model", "--length", "0.3", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert abs(data["string_Hz"][0] - 101.0) < 0.05  # Table 8 at l = 0.30 m
+    assert abs(data["fixed_beam_Hz"][0] - 108.1) < 0.1
+
+
+def test_compare_json_has_the_energy_error(capsys, tmp_path):
+    plot = tmp_path / "fig6.png"
+    assert (
+        main(["compare", "--modes", "6", "--intervals", "100", "--json", "--plot", str(plot)]) == 0
+    )
+    data = json.loads(capsys.readouterr().out)
+    assert 5 < data["energy_error_percent"] < 20
+    assert plot.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_convergence_small(capsys):
+    assert main(["convergence", "--modes", "4,8", "--intervals", "50", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["reference_modes"] == 8 and len(data["rows"]) == 2
+
+
+def test_bad_modes_is_one_line(capsys):
+    assert main(["simulate", "--modes", "0"]) == 2
+    assert "modes = 0" in capsys.readouterr().err

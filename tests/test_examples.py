@@ -46,3 +46,11 @@ def test_02_servo_table_for_model(tmp_path):
     lines = (tmp_path / "model_servo_1ms.csv").read_text().splitlines()
     assert len(lines) == 1 + 792  # 0.7904 s at 1 ms, both ends included
     assert (tmp_path / "model_pvt_10ms.csv").exists()
+
+
+def test_03_fig6(tmp_path):
+    plot = tmp_path / "fig6.png"
+    out = run("03_fig6_model_vs_prototype.py", "--modes", "10", "--plot", str(plot))
+    eps = number_after(out, "ε =")
+    assert 9 < eps < 13  # n = 10 gives 11.3 %; converges to about 9.2 % (reproduction table)
+    assert plot.exists()

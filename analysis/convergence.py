@@ -1,0 +1,102 @@
+"""Convergence of the cable response in the number of trial functions n (Sec. 7: "convergence
+is achieved ... when n = 30"): energies, particle displacement and ε for a list of n, each
+against the largest n run."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+
+from analysis.comparison import compare_model_with_prototype
+from symbolic.parameters import Case
+
+__all__ = ["DEFAULT_MODES", "convergence_study", "format_convergence"]
+
+DEFAULT_MODES = (10, 20, 30, 40, 60, 100, 150)
+CONVERGED = 0.01  # an output is called converged at n when it is within 1 % of the largest n
+
+
+def convergence_study(
+    case: Case,
+    modes: Sequence[int] = DEFAULT_MODES,
+    *,
+    intervals: int = 1000,
+    progress: Callable[[str], None] | None = None,
+) -> dict[str, Any]:
+    """Run the Fig. 6 comparison for every n; report each output's relative difference to
+    the largest n, and at which n each output is first within 1 % of it."""
+    rows = []
+    curves = {}
+    for n in sorted(modes):
+        if progress:
+            progress(f"convergence: n = {n} ...")
+        c = compare_model_with_prototype(case, modes=n, intervals=intervals)
+        summary = c.summary()
+        rows.append(
+            {
+                "modes": n,
+                "prototype_energy_start_J": summary["prototype_energy_start_J"],
+                "prototype_energy_end_J": summary["prototype_energy_end_J"],
+                "predicted_energy_end_J": summary["predicted_energy_end_J"],
+                "model_energy_end_J": summary["model_energy_end_J"],
+                "energy_error_percent": summary["energy_error_percent"],
+                "prototype_peak_particle_displacement_m": summary[
+                    "prototype_peak_particle_displacement_m"
+                ],
+                "predicted_peak_particle_displacement_m": summary[
+                    "predicted_peak_particle_displacement_m"
+                ],
+                "prototype_wall_time_s": summary["prototype_stats"]["wall_time_s"],
+                "model_wall_time_s": summary["model_stats"]["wall_time_s"],
+            }
+        )
+        curves[n] = (c.prototype.energy_J, c.prototype.particle_displacement_m)
+    reference = rows[-1]
+    e_ref, y_ref = curves[reference["modes"]]
+    outputs = [
+        k for k in rows[0] if k not in ("modes", "prototype_wall_time_s", "model_wall_time_s")
+    ]
+    for row in rows:
+        e, y = curves[row["modes"]]
+        row["prototype_energy_curve_rel_diff"] = float(
+            np.max(np.abs(e - e_ref)) / np.max(np.abs(e_ref))
+        )
+        row["prototype_displacement_curve_rel_diff"] = float(
+            np.max(np.abs(y - y_ref)) / np.max(np.abs(y_ref))
+        )
+        row["rel_diff"] = {k: abs(row[k] / reference[k] - 1) for k in outputs}
+    outputs += ["prototype_energy_curve_rel_diff", "prototype_displacement_curve_rel_diff"]
+    first = {}
+    for key in outputs:
+        ok = [r["modes"] for r in rows if (r["rel_diff"].get(key, r.get(key)) <= CONVERGED)]
+        first[key] = ok[0] if ok else None
+    at30 = {key: (n is not None and n <= 30) for key, n in first.items()}
+    return {
+        "reference_modes": reference["modes"],
+        "tolerance": CONVERGED,
+        "rows": rows,
+        "converged_from": first,
+        "converged_at_30": at30,
+    }
+
+
+def format_convergence(study: dict[str, Any]) -> str:
+    ref = study["reference_modes"]
+    head = f"{'n':>4} {'Ep(0) [J]':>10} {'Ep(end) [J]':>12} {'Em->p(end)':>11} {'ε [%]':>8} {'max|y_p| [m]':>13} {'E_p(t) diff':>12} {'y_p(t) diff':>12} {'t_p [s]':>8} {'t_m [s]':>8}"
+    out = [f"Convergence in the number of modes (differences against n = {ref})", head]
+    for r in study["rows"]:
+        out.append(
+            f"{r['modes']:>4} {r['prototype_energy_start_J']:>10.6g} {r['prototype_energy_end_J']:>12.6g} "
+            f"{r['predicted_energy_end_J']:>11.6g} {r['energy_error_percent']:>8.4g} "
+            f"{r['prototype_peak_particle_displacement_m']:>13.6g} {r['prototype_energy_curve_rel_diff']:>12.2e} "
+            f"{r['prototype_displacement_curve_rel_diff']:>12.2e} {r['prototype_wall_time_s']:>8.2f} {r['model_wall_time_s']:>8.2f}"
+        )
+    yes = [k for k, v in study["converged_at_30"].items() if v]
+    no = [k for k, v in study["converged_at_30"].items() if not v]
+    out.append(
+        f"within {study['tolerance']:.0%} of n = {ref} at n = 30: {', '.join(yes) or 'none'}"
+    )
+    out.append(f"not yet at n = 30: {', '.join(no) or 'none'}")
+    return "\n".join(out)
