@@ -263,6 +263,15 @@ def _cmd_convergence(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_export(args: argparse.Namespace) -> int:
+    from symbolic.export import write_export
+
+    case = load_case(args.config)
+    path = write_export(case.target(args.target), args.modes, args.output, force=args.force)
+    print(f"wrote {path}: C code, header, .casadi functions and README.txt (n = {args.modes})")
+    return 0
+
+
 def _progress(text: str) -> None:
     print(text, file=sys.stderr, flush=True)
 
@@ -394,6 +403,12 @@ def _parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--intervals", type=int, default=1000)
     p.add_argument("--json", action="store_true", help="print JSON")
+
+    p = command("export", "C code, Jacobians and .casadi files of the cable model", _cmd_export)
+    p.add_argument("--target", choices=("prototype", "model"), default="prototype")
+    p.add_argument("--modes", type=int, default=30, metavar="N")
+    p.add_argument("-o", "--output", required=True, metavar="DIR")
+    p.add_argument("--force", action="store_true", help="replace an existing folder")
 
     p = command("servo-table", "servo setpoints (cyclic CSV or PVT) for a drive", _cmd_servo_table)
     profile_options(p, default_target="model")

@@ -1,5 +1,6 @@
 """The example scripts run and print what they promise."""
 
+import os
 import re
 import subprocess
 import sys
@@ -14,7 +15,7 @@ def run(name: str, *args: str) -> str:
         capture_output=True,
         text=True,
         check=True,
-        env={"MPLBACKEND": "Agg", "PATH": ""},
+        env={"MPLBACKEND": "Agg", "PATH": os.environ.get("PATH", "")},
     )
     return done.stdout
 
@@ -54,3 +55,15 @@ def test_03_fig6(tmp_path):
     eps = number_after(out, "ε =")
     assert 9 < eps < 13  # n = 10 gives 11.3 %; converges to about 9.2 % (reproduction table)
     assert plot.exists()
+
+
+def test_05_export_jacobian(tmp_path):
+    import shutil
+
+    import pytest
+
+    if shutil.which("gcc") is None:
+        pytest.skip("gcc is not installed")
+    out = run("05_export_jacobian.py", str(tmp_path / "exp"))
+    assert "shape (60, 4)" in out
+    assert number_after(out, "|d q̈/d m_e| max") > 0  # m_e acts through m_e a (Eq. 19)
