@@ -15,6 +15,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from symbolic.compiled import compiled
 from symbolic.errors import HoistcableError, ParameterError
 from symbolic.galerkin import energy_function, modal_ode
 from symbolic.parameters import System
@@ -101,6 +102,7 @@ def simulate(
     atol: float | None = None,
     method: str = "adams",
     max_num_steps: int = 1_000_000,
+    backend: str = "mx",
 ) -> SimulationResult:
     """The lateral vibration of ``system``'s cable under a car motion.
 
@@ -108,7 +110,11 @@ def simulate(
     [m/s] (default: Eq. 62/63 with the system's amplitude, at rest). ``method`` is
     ``adams`` (with functional iteration; the cable oscillates and is not stiff at
     moderate n) or ``bdf`` (Newton). ``atol`` defaults to 1e-2 rtol times the largest
-    initial modal amplitude. A CVODES failure raises :class:`SimulationError`.
+    initial modal amplitude. ``backend`` ``mx`` evaluates the right-hand side with
+    CasADi's virtual machine (dense matrix-vector products, nothing to compile); ``jit``
+    expands it to SX, compiles it to C and caches the library on disk (faster per step,
+    a few seconds to compile, growing like n²: use it up to n of about 40). A CVODES
+    failure raises :class:`SimulationError`.
     """
     if not isinstance(modes, int) or isinstance(modes, bool) or modes < 1:
         raise ParameterError("modes", modes, "must be a whole number >= 1")
@@ -118,6 +124,8 @@ def simulate(
         raise ParameterError("end_time_s", end_time_s, f"must be > start_time_s = {start_time_s}")
     if method not in ("adams", "bdf"):
         raise ParameterError("method", method, "must be 'adams' or 'bdf'")
+    if backend not in ("mx", "jit"):
+        raise ParameterError("backend", backend, "must be 'mx' or 'jit'")
     e = system.elevator
     n = modes
     grid = np.linspace(start_time_s, end_time_s, intervals + 1)
@@ -139,6 +147,8 @@ def simulate(
     l, l_dot, l_ddot = motion(t)
     T0a = top_of_car_tension(system, l, l_ddot)
     rhs = modal_ode(n)(x, l, l_dot, l_ddot, T0a, p)
+    if backend == "jit":
+        rhs = compiled(ca.Function("cable_dae", [x, t], [rhs], ["x", "t"], ["ode"]))(x, t)
     options = {
         "abstol": atol,
         "reltol": rtol,

@@ -1,0 +1,215 @@
+"""The cable simulation: hoistcable's CVODES (CasADi) against SciPy's solve_ivp with a
+vectorised numpy right-hand side, at tolerances where both give the energy curve to 1e-6.
+
+    python benchmarks/bench_simulation.py [--modes 10,30,60] [--targets prototype,model]
+
+Prototype over its 38 s flight, model over the corresponding 0.79 s, 1000 output intervals.
+The accuracy of every run is measured against a CVODES reference at rtol 1e-11. Times
+are wall-clock seconds of one solve, after a first solve that pays the symbolic build.
+"""
+
+from __future__ import annotations
+
+import argparse
+import bisect
+import os
+import platform
+import time
+
+import casadi as ca
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from planning.catalog import named_profile
+from planning.motion import car_motion
+from symbolic.config import paper_case
+from symbolic.scaling import Similarity
+from symbolic.simulation import _initial_state, quartic_disturbance, simulate
+from symbolic.tension import top_of_car_tension
+from symbolic.trial_functions import modal_integrals
+
+TARGET_ACCURACY = 1e-6
+
+
+def numpy_rhs(system, profile, n):
+    """Right-hand side of Eq. (58) in numpy: five dense products, scalar coefficients."""
+    m = modal_integrals(n)
+    A, C, D, E = m.A, m.C, m.D, m.E
+    z4 = m.roots**4
+    e = system.elevator
+    rho, EI, g, sign, l0 = (
+        e.linear_density_kg_m,
+        e.bending_stiffness_N_m2,
+        e.gravity_m_s2,
+        e.gravity_sign,
+        e.initial_length_m,
+    )
+    # T0a(l, l̈) is quadratic in l and linear in l̈ (Sec. 5): its exact coefficients
+    ls = np.array([e.final_length_m, 0.5 * (e.final_length_m + l0), l0])
+    base = np.polyfit(ls, [float(top_of_car_tension(system, x, 0.0)) for x in ls], 2)
+    slope = np.polyfit(
+        ls,
+        [
+            float(top_of_car_tension(system, x, 1.0) - top_of_car_tension(system, x, 0.0))
+            for x in ls
+        ],
+        2,
+    )
+    breaks = profile.breakpoints_s.tolist()
+    coeffs = [profile._derivatives[k].tolist() for k in range(3)]
+    end = profile.end_position_m
+
+    def motion(t: float) -> tuple[float, float, float]:
+        if t >= breaks[-1]:
+            return l0 - end, 0.0, 0.0
+        i = max(0, min(bisect.bisect_right(breaks, t) - 1, len(breaks) - 2))
+        tau = t - breaks[i]
+        out = []
+        for k in range(3):
+            acc = 0.0
+            for c in reversed(coeffs[k][i]):
+                acc = acc * tau + c
+            out.append(acc)
+        return l0 - out[0], -out[1], -out[2]
+
+    def f(t: float, x: np.ndarray) -> np.ndarray:
+        l, ld, ldd = motion(t)
+        T0a = np.polyval(base, l) + np.polyval(slope, l) * ldd
+        q, qd = x[:n], x[n:]
+        alpha = ld / l
+        force = (
+            2 * rho * alpha * (A @ qd)
+            + rho * (ldd / l - alpha**2) * (A @ q)
+            + rho * alpha**2 * (0.25 * q - C @ q)
+            + rho * (sign * g - ldd) / l * (E @ q)
+            + T0a / l**2 * (D @ q)
+            + EI / l**4 * (z4 * q)
+        )
+        return np.concatenate([qd, -force / rho])
+
+    return f
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--modes", default="10,30,60")
+    parser.add_argument("--targets", default="prototype,model")
+    parser.add_argument(
+        "--scipy-limit", type=float, default=300.0, help="skip SciPy methods slower than this [s]"
+    )
+    args = parser.parse_args()
+    case = paper_case()
+    s = Similarity.between(case.prototype, case.model)
+    print(
+        f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, casadi {ca.__version__}"
+    )
+    print(
+        f"{'target':10}{'n':>5}  {'method':34}{'time [s]':>10}{'steps':>9}{'energy err':>12}{'speed-up':>10}"
+    )
+    skipped: set[str] = set()
+    for target in args.targets.split(","):
+        system = case.target(target)
+        profile = named_profile(case, "quintic", target)
+        motion = car_motion(profile, system.elevator.initial_length_m)
+        end = s.to_model("time", 38.0) if target == "model" else 38.0
+        for n in (int(x) for x in args.modes.split(",")):
+            ref = simulate(system, motion, end, modes=n, rtol=1e-11)
+            scale = np.max(np.abs(ref.energy_J))
+            rows = []
+            simulate(system, motion, end, modes=n)  # first run builds the functions
+            t0 = time.perf_counter()
+            ours = simulate(system, motion, end, modes=n)
+            t_ours = time.perf_counter() - t0
+            err = np.max(np.abs(ours.energy_J - ref.energy_J)) / scale
+            rows.append(("hoistcable CVODES adams, rtol 1e-8", t_ours, ours.stats["nsteps"], err))
+            if n <= 40:
+                simulate(
+                    system, motion, end, modes=n, backend="jit"
+                )  # compiles, or loads the cache
+                t0 = time.perf_counter()
+                jit = simulate(system, motion, end, modes=n, backend="jit")
+                rows.append(
+                    (
+                        "hoistcable CVODES adams, jit, rtol 1e-8",
+                        time.perf_counter() - t0,
+                        jit.stats["nsteps"],
+                        np.max(np.abs(jit.energy_J - ref.energy_J)) / scale,
+                    )
+                )
+            t0 = time.perf_counter()
+            first = simulate(system, motion, end, modes=n, rtol=1e-6)
+            rows.append(
+                (
+                    "hoistcable CVODES adams, rtol 1e-6",
+                    time.perf_counter() - t0,
+                    first.stats["nsteps"],
+                    np.max(np.abs(first.energy_J - ref.energy_J)) / scale,
+                )
+            )
+            x0 = _initial_state(
+                n,
+                system.elevator.initial_length_m,
+                0.0,
+                quartic_disturbance(system.disturbance.amplitude_m),
+                None,
+            )
+            f = numpy_rhs(system, profile, n)
+            from symbolic.galerkin import energy_function
+
+            e = system.elevator
+            P = np.tile(
+                [
+                    [e.linear_density_kg_m],
+                    [e.bending_stiffness_N_m2],
+                    [e.gravity_m_s2],
+                    [e.gravity_sign],
+                ],
+                (1, ref.time_s.size),
+            )
+            for method in ("DOP853", "LSODA", "BDF"):
+                key = f"{target}-{method}"
+                if key in skipped:
+                    rows.append((f"scipy {method}", np.nan, 0, np.nan))
+                    continue
+                for rtol in (1e-8, 1e-9, 1e-10):
+                    t0 = time.perf_counter()
+                    sol = solve_ivp(
+                        f,
+                        (0.0, end),
+                        x0,
+                        method=method,
+                        t_eval=ref.time_s,
+                        rtol=rtol,
+                        atol=1e-2 * rtol * np.max(np.abs(x0[:n])),
+                    )
+                    elapsed = time.perf_counter() - t0
+                    energy = np.asarray(
+                        energy_function(n).map(ref.time_s.size)(
+                            sol.y,
+                            ref.length_m[None],
+                            ref.length_dot_m_s[None],
+                            ref.length_ddot_m_s2[None],
+                            ref.top_of_car_tension_N[None],
+                            P,
+                        )
+                    ).ravel()
+                    err = np.max(np.abs(energy - ref.energy_J)) / scale if sol.success else np.inf
+                    if err <= TARGET_ACCURACY or elapsed > args.scipy_limit:
+                        break
+                if elapsed > args.scipy_limit:
+                    skipped.add(key)
+                rows.append((f"scipy {method}, rtol {rtol:g}", elapsed, sol.nfev, err))
+            baseline = (
+                min(r[1] for r in rows[2:] if np.isfinite(r[1]) and r[3] <= TARGET_ACCURACY)
+                if any(np.isfinite(r[1]) and r[3] <= TARGET_ACCURACY for r in rows[2:])
+                else np.nan
+            )
+            for name, seconds, steps, err in rows:
+                print(
+                    f"{target:10}{n:>5}  {name:34}{seconds:>10.3f}{steps:>9}{err:>12.1e}{baseline / seconds:>10.1f}",
+                    flush=True,
+                )
+
+
+if __name__ == "__main__":
+    main()
