@@ -1,5 +1,5 @@
 # Two commands on a fresh machine with Python 3.11+ and make:
-#   make run    creates .venv, installs hoistcable, runs the main job on the paper case
+#   make run    creates .venv, installs hoistcable, writes the paper case report to report/
 #   make test   creates .venv, installs with the test extras, runs ruff and pytest
 PYTHON ?= python3
 VENV := .venv
@@ -21,8 +21,7 @@ $(VENV)/.installed-test: pyproject.toml | $(BIN)/python
 	touch $@ $(VENV)/.installed
 
 run: $(VENV)/.installed
-	$(BIN)/hoistcable design
-	$(BIN)/hoistcable reproduce
+	$(BIN)/hoistcable run --force
 
 test: $(VENV)/.installed-test
 	$(BIN)/ruff check .

@@ -272,6 +272,15 @@ def _cmd_export(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_run(args: argparse.Namespace) -> int:
+    from analysis.report import build_report
+
+    case = load_case(args.config)
+    build_report(case, args.output, force=args.force, progress=_progress)
+    print(f"report written to {args.output}/index.html")
+    return 0
+
+
 def _progress(text: str) -> None:
     print(text, file=sys.stderr, flush=True)
 
@@ -409,6 +418,16 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--modes", type=int, default=30, metavar="N")
     p.add_argument("-o", "--output", required=True, metavar="DIR")
     p.add_argument("--force", action="store_true", help="replace an existing folder")
+
+    p = command(
+        "run",
+        "the main job: the full comparison report of a case (HTML, JSON, servo tables, C code)",
+        _cmd_run,
+    )
+    p.add_argument(
+        "-o", "--output", default="report", metavar="DIR", help="report folder (default report/)"
+    )
+    p.add_argument("--force", action="store_true", help="replace an existing report folder")
 
     p = command("servo-table", "servo setpoints (cyclic CSV or PVT) for a drive", _cmd_servo_table)
     profile_options(p, default_target="model")

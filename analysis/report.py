@@ -1,0 +1,486 @@
+"""``hoistcable run``: one comparison report of a case, written into a folder:
+``index.html`` (readable offline, figures beside it), ``summary.json`` (every figure the
+page shows), the model drive's servo tables for each profile and the exported C code."""
+
+from __future__ import annotations
+
+import html
+import json
+import math
+import os
+import shutil
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from analysis.comparison import compare_model_with_prototype
+from analysis.convergence import convergence_study
+from analysis.design import design_summary
+from analysis.frequency_table import frequency_table
+from analysis.plots import plot_comparison, plot_profiles, plot_tensions, save_figure
+from analysis.profile_report import COMFORT_JERK_M_S3
+from analysis.reproduction import build_table
+from analysis.tension_study import tension_study
+from planning.catalog import named_profile
+from planning.metrics import ride_metrics
+from planning.motion import car_motion
+from planning.profile import PiecewiseProfile
+from planning.quintic import PAPER_BETA, quintic_for
+from planning.ruckig_trajectory import plan_ruckig
+from planning.scaled import scale_profile, table6_similarity
+from planning.servo import pvt_table, servo_table, write_servo_table
+from symbolic.errors import ParameterError
+from symbolic.export import write_export
+from symbolic.parameters import Case
+from symbolic.simulation import simulate
+
+__all__ = ["ReportSettings", "build_report"]
+
+
+@dataclass(frozen=True)
+class ReportSettings:
+    """How much the report computes; the defaults are the paper's (n = 30, 1000 intervals)."""
+
+    modes: int = 30
+    intervals: int = 1000
+    convergence_modes: tuple[int, ...] = (10, 20, 30, 40, 60, 100)
+    front_betas: tuple[float, ...] = (0.05, 0.1, 1 / 6, 0.25, 0.35, 0.5)
+    front_jerks_m_s3: tuple[float, ...] = (0.4, 0.6, 0.84375, 1.2, 1.5, 2.5)
+    export_modes: int = 30
+    extra_profiles: dict[str, PiecewiseProfile] = field(default_factory=dict)
+
+
+def _prototype_profiles(case: Case, settings: ReportSettings) -> dict[str, PiecewiseProfile]:
+    quintic = quintic_for(case.prototype.elevator, PAPER_BETA)
+    v, a = quintic.peak_velocity_m_s, quintic.peak_acceleration_m_s2
+    profiles = {
+        "quintic (Table 5)": quintic,
+        "ruckig, quintic's jerk": plan_ruckig(quintic.travel_m, v, a, quintic.peak_jerk_m_s3),
+        f"ruckig, {COMFORT_JERK_M_S3:g} m/s³": plan_ruckig(
+            quintic.travel_m, v, a, COMFORT_JERK_M_S3
+        ),
+    }
+    profiles.update(settings.extra_profiles)
+    return profiles
+
+
+def _residual_energy(
+    case: Case, profile: PiecewiseProfile, modes: int, intervals: int
+) -> tuple[float, float]:
+    """Energy at arrival [J] and peak particle displacement [m] of the prototype."""
+    r = simulate(
+        case.prototype,
+        car_motion(profile, case.prototype.elevator.initial_length_m),
+        profile.end_time_s,
+        modes=modes,
+        intervals=intervals,
+    )
+    return float(r.energy_J[-1]), float(np.max(np.abs(r.particle_displacement_m)))
+
+
+def _front(
+    case: Case, settings: ReportSettings, progress: Callable[[str], None]
+) -> list[dict[str, Any]]:
+    """Residual energy against flight time: the quintic over β and ruckig over its jerk."""
+    e = case.prototype.elevator
+    points = []
+    steps = [("quintic", b) for b in settings.front_betas] + [
+        ("ruckig", j) for j in settings.front_jerks_m_s3
+    ]
+    for kind, value in steps:
+        if kind == "quintic":
+            profile = quintic_for(e, value)
+        else:
+            profile = plan_ruckig(e.travel_m, e.max_velocity_m_s, e.max_acceleration_m_s2, value)
+        energy, _ = _residual_energy(
+            case, profile, settings.modes, max(200, settings.intervals // 5)
+        )
+        points.append(
+            {
+                "kind": kind,
+                "parameter": value,
+                "flight_time_s": profile.duration_s,
+                "residual_energy_J": energy,
+            }
+        )
+        progress(
+            f"front: {kind} {value:.4g}: T = {profile.duration_s:.3f} s, E(T) = {energy:.4g} J"
+        )
+    return points
+
+
+def _plot_front(points: list[dict[str, Any]]):
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.5, 4.0))
+    for kind, marker in (("quintic", "o-"), ("ruckig", "s-")):
+        pts = sorted((p for p in points if p["kind"] == kind), key=lambda p: p["flight_time_s"])
+        label = "quintic over β" if kind == "quintic" else "ruckig over the jerk limit"
+        ax.plot(
+            [p["flight_time_s"] for p in pts],
+            [p["residual_energy_J"] for p in pts],
+            marker,
+            label=label,
+        )
+    ax.set_xlabel("flight time T [s]")
+    ax.set_ylabel("residual energy E(T) [J]")
+    ax.set_title("Flight time against residual vibration (prototype)")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    return fig
+
+
+def _fmt(value: Any, digits: int = 4) -> str:
+    if isinstance(value, float):
+        if math.isinf(value):
+            return "inf"
+        return f"{value:.{digits}g}"
+    return html.escape(str(value))
+
+
+def _table(header: list[str], rows: list[list[Any]], cls: str = "") -> str:
+    head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
+
+    def cell(c: Any) -> str:
+        text = (
+            isinstance(c, str)
+            and not c.replace(".", "")
+            .replace("-", "")
+            .replace("+", "")
+            .replace("%", "")
+            .strip()
+            .isdigit()
+        )
+        return f'<td class="t">{_fmt(c)}</td>' if text else f"<td>{_fmt(c)}</td>"
+
+    body = "".join("<tr>" + "".join(cell(c) for c in row) + "</tr>" for row in rows)
+    return f'<table class="{cls}"><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>'
+
+
+CSS = """
+body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; color: #222; }
+h1 { font-size: 1.6em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: .2em; margin-top: 2em; }
+table { border-collapse: collapse; margin: 1em 0; font-size: .9em; }
+th, td { border: 1px solid #ddd; padding: .25em .5em; text-align: right; vertical-align: top; }
+th { background: #f3f3f3; } td:first-child, th:first-child { text-align: left; }
+table.notes td:last-child { text-align: left; max-width: 32em; font-size: .85em; }
+td.t { text-align: left; }
+img { max-width: 100%; border: 1px solid #eee; } .bad { color: #a00; } nav a { margin-right: 1em; }
+"""
+
+
+def build_report(
+    case: Case,
+    directory: str | Path = "report",
+    *,
+    settings: ReportSettings | None = None,
+    force: bool = False,
+    progress: Callable[[str], None] = lambda s: None,
+) -> Path:
+    """Compute everything and write the report folder, whole or not at all."""
+    settings = settings or ReportSettings()
+    directory = Path(directory)
+    if directory.exists() and not force:
+        raise ParameterError(
+            "output", str(directory), "exists already", "use --force to replace it"
+        )
+    parent = directory.parent if str(directory.parent) else Path(".")
+    if not parent.is_dir():
+        raise ParameterError("output", str(directory), "is in a folder that does not exist")
+    started = time.perf_counter()
+    tmp = Path(tempfile.mkdtemp(dir=parent, prefix=f".{directory.name}."))
+    try:
+        summary = _compute_and_write(case, tmp, settings, progress)
+        summary["run_time_s"] = time.perf_counter() - started
+        (tmp / "summary.json").write_text(
+            json.dumps(summary, indent=1, default=_json_default), encoding="utf-8"
+        )
+        if directory.exists():
+            shutil.rmtree(directory)
+        os.replace(tmp, directory)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    progress(f"wrote {directory}/index.html in {summary['run_time_s']:.0f} s")
+    return directory
+
+
+def _json_default(value: Any) -> Any:
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    return str(value)
+
+
+def _compute_and_write(
+    case: Case, out: Path, settings: ReportSettings, progress: Callable[[str], None]
+) -> dict[str, Any]:
+    figures = out / "figures"
+    figures.mkdir()
+    servo = out / "servo"
+    servo.mkdir()
+    summary: dict[str, Any] = {
+        "case": case.name,
+        "settings": {k: v for k, v in settings.__dict__.items() if k != "extra_profiles"},
+    }
+    sections: list[tuple[str, str, str]] = []
+
+    progress("design (Secs. 3-4) ...")
+    design = design_summary(case)
+    summary["design"] = design
+    rows = [
+        [
+            r["name"],
+            r["prototype"],
+            r["model"],
+            r["ratio"],
+            "yes" if r["matched"] else "no",
+            r["meaning"],
+        ]
+        for r in design["pi_groups"]
+    ]
+    text = _table(["group", "prototype", "model", "model/prototype", "matched", "meaning"], rows)
+    fs, pd = design["fully_scaled_design"], design["practical_design"]
+    keys = [
+        ("initial_length_m", "l0 [m]"),
+        ("nominal_tension_N", "T0 [N]"),
+        ("car_mass_kg", "m_e [kg]"),
+        ("max_velocity_m_s", "v_max [m/s]"),
+        ("max_acceleration_m_s2", "a_max [m/s²]"),
+    ]
+    text += "<p>Fully scaled design (Eqs. 11-13) and practical design (Eq. 14) for the model's band:</p>"
+    text += _table(["", "fully scaled", "practical"], [[label, fs[k], pd[k]] for k, label in keys])
+    text += f"<p>Unmatched pi groups: {', '.join(design['unmatched']) or 'none'}.</p>"
+    sections.append(("design", "Design: pi groups of prototype and model", text))
+
+    progress("tensions (Sec. 5) ...")
+    proto_q = named_profile(case, "quintic", "prototype")
+    model_q = named_profile(case, "quintic", "model")
+    studies = {
+        "(a) prototype": tension_study(case.prototype, proto_q),
+        "(b) model": tension_study(case.model, model_q),
+    }
+    save_figure(plot_tensions(studies), figures / "fig3_tensions.png")
+    summary["tensions"] = {k: v.figures for k, v in studies.items()}
+    trows = [
+        [f"{k}: {name}", ", ".join(_fmt(x) for x in value) if isinstance(value, list) else value]
+        for k, st in studies.items()
+        for name, value in st.figures.items()
+    ]
+    sections.append(
+        (
+            "tensions",
+            "Tensions at the top of the car (Fig. 3)",
+            '<img src="figures/fig3_tensions.png" alt="Fig. 3">'
+            + _table(["quantity", "value"], trows),
+        )
+    )
+
+    progress("profiles (Sec. 6) ...")
+    profiles = _prototype_profiles(case, settings)
+    sim6 = table6_similarity(case)
+    model_profiles = {name: scale_profile(p, sim6) for name, p in profiles.items()}
+    save_figure(
+        plot_profiles(profiles, "Prototype profiles (Fig. 4)"),
+        figures / "fig4_prototype_profiles.png",
+    )
+    save_figure(
+        plot_profiles(model_profiles, "Model profiles (Fig. 5), scaled by Eq. (51)"),
+        figures / "fig5_model_profiles.png",
+    )
+    text = '<img src="figures/fig4_prototype_profiles.png" alt="Fig. 4"><img src="figures/fig5_model_profiles.png" alt="Fig. 5">'
+    sections.append(("profiles", "Movement profiles (Figs. 4-5)", text))
+
+    progress("cable responses (Sec. 7) ...")
+    metrics_rows, responses = [], {}
+    drive = case.model.drive
+    for k, (name, profile) in enumerate(profiles.items()):
+        progress(f"  {name}: prototype and model, n = {settings.modes} ...")
+        c = compare_model_with_prototype(
+            case,
+            modes=settings.modes,
+            intervals=settings.intervals,
+            prototype_profile=profile,
+            model_profile=model_profiles[name],
+        )
+        image = f"fig6_response_{k + 1}.png"
+        save_figure(plot_comparison(c), figures / image)
+        m = ride_metrics(profile)
+        s = c.summary()
+        responses[name] = {**s, "figure": f"figures/{image}"}
+        metrics_rows.append(
+            {
+                "profile": name,
+                **m.as_dict(),
+                "residual_energy_J": s["prototype_energy_end_J"],
+                "peak_particle_displacement_m": s["prototype_peak_particle_displacement_m"],
+                "energy_error_percent": s["energy_error_percent"],
+            }
+        )
+        if drive is not None:
+            base = f"model_{k + 1}"
+            write_servo_table(servo_table(model_profiles[name], drive), servo / f"{base}_1ms.csv")
+            write_servo_table(
+                pvt_table(model_profiles[name], drive), servo / f"{base}_pvt_10ms.csv"
+            )
+            model_profiles[name].save(servo / f"{base}_profile.json")
+    summary["responses"] = responses
+    summary["metrics"] = metrics_rows
+    header = [
+        "profile",
+        "flight time [s]",
+        "peak |v| [m/s]",
+        "peak |a| [m/s²]",
+        "peak |j| [m/s³]",
+        "RMS jerk [m/s³]",
+        "largest jerk jump [m/s³]",
+        "residual energy E(T) [J]",
+        "peak displacement [m]",
+        "ε [%]",
+    ]
+    keys = [
+        "flight_time_s",
+        "peak_velocity_m_s",
+        "peak_acceleration_m_s2",
+        "peak_jerk_m_s3",
+        "rms_jerk_m_s3",
+        "largest_jerk_jump_m_s3",
+        "residual_energy_J",
+        "peak_particle_displacement_m",
+        "energy_error_percent",
+    ]
+    text = _table(header, [[r["profile"], *(r[k] for k in keys)] for r in metrics_rows], "metrics")
+    text += "".join(
+        f'<h3>{html.escape(name)}</h3><img src="{r["figure"]}" alt="response">'
+        for name, r in responses.items()
+    )
+    sections.append(
+        ("responses", f"Cable response of prototype and model, n = {settings.modes} (Fig. 6)", text)
+    )
+    sections.insert(
+        -1,
+        (
+            "metrics",
+            "Ride and vibration metrics per profile",
+            _table(
+                header, [[r["profile"], *(r[k] for k in keys)] for r in metrics_rows], "metrics"
+            ),
+        ),
+    )
+
+    progress("flight time / residual vibration front ...")
+    front = _front(case, settings, progress)
+    summary["front"] = front
+    save_figure(_plot_front(front), figures / "front.png")
+    text = '<img src="figures/front.png" alt="front">' + _table(
+        ["kind", "β or jerk limit", "flight time [s]", "residual energy [J]"],
+        [[p["kind"], p["parameter"], p["flight_time_s"], p["residual_energy_J"]] for p in front],
+    )
+    sections.append(("front", "Flight time against residual vibration", text))
+
+    progress("frequencies (Appendix A) ...")
+    freqs = {t: frequency_table(case.target(t)) for t in ("prototype", "model")}
+    summary["frequencies"] = freqs
+    text = ""
+    for t, table in freqs.items():
+        text += f"<h3>{t}, l = {table['length_m']:g} m</h3>" + _table(
+            ["mode", "fixed beam [Hz]", "string [Hz]", "difference [%]"],
+            [
+                [i, b, s_, d]
+                for i, b, s_, d in zip(
+                    table["mode"],
+                    table["fixed_beam_Hz"],
+                    table["string_Hz"],
+                    table["percent_difference"],
+                    strict=True,
+                )
+            ],
+        )
+    sections.append(("frequencies", "Natural frequencies (Tables 7-8)", text))
+
+    progress("reproduction table ...")
+    repro = [r.as_dict() for r in build_table(case)]
+    summary["reproduction"] = repro
+    agree = sum(r["within_precision"] for r in repro)
+    rows = [
+        [
+            r["source"],
+            r["quantity"],
+            r["unit"],
+            r["paper"],
+            r["value"],
+            f"{r['rel_diff']:+.2%}" if math.isfinite(r["rel_diff"]) else "",
+            r["note"],
+        ]
+        for r in repro
+    ]
+    text = f"<p>{agree} of {len(repro)} printed values agree to the printed precision; every other row explains its difference.</p>"
+    text += _table(
+        ["source", "quantity", "unit", "paper", "project", "rel. diff", "note"],
+        rows,
+        "notes reproduction",
+    )
+    sections.append(("reproduction", "Reproduction table", text))
+
+    progress("convergence in the number of modes ...")
+    conv = convergence_study(
+        case, settings.convergence_modes, intervals=settings.intervals, progress=progress
+    )
+    summary["convergence"] = conv
+    rows = [
+        [
+            r["modes"],
+            r["prototype_energy_start_J"],
+            r["prototype_energy_end_J"],
+            r["predicted_energy_end_J"],
+            r["energy_error_percent"],
+            r["prototype_energy_curve_rel_diff"],
+            r["prototype_displacement_curve_rel_diff"],
+        ]
+        for r in conv["rows"]
+    ]
+    text = _table(
+        [
+            "n",
+            "E_p(0) [J]",
+            "E_p(end) [J]",
+            "E_m→p(end) [J]",
+            "ε [%]",
+            "E_p(t) diff",
+            "y_p(t) diff",
+        ],
+        rows,
+    )
+    yes = [k for k, v in conv["converged_at_30"].items() if v]
+    no = [k for k, v in conv["converged_at_30"].items() if not v]
+    text += f"<p>Differences against n = {conv['reference_modes']}. Within 1 % at n = 30: {', '.join(yes)}. Not yet: {', '.join(no) or 'none'}.</p>"
+    sections.append(("convergence", "Convergence in the number of modes", text))
+
+    progress("exporting C code ...")
+    write_export(case.prototype, settings.export_modes, out / "export_prototype")
+    write_export(case.model, settings.export_modes, out / "export_model")
+    nav = "".join(
+        f'<a href="#{sid}">{html.escape(title.split(":")[0].split(" (")[0])}</a>'
+        for sid, title, _ in sections
+    )
+    body = "".join(
+        f'<section id="{sid}"><h2>{html.escape(title)}</h2>{content}</section>'
+        for sid, title, content in sections
+    )
+    page = (
+        f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>hoistcable report: {html.escape(case.name)}</title>'
+        f"<style>{CSS}</style></head><body><h1>hoistcable report: case '{html.escape(case.name)}'</h1>"
+        "<p>Lateral vibration of a hoist cable of varying length and its scaled laboratory model "
+        "(Zhu &amp; Teppo, J. Sound Vib. 2003), computed by hoistcable. Servo tables are in "
+        "<code>servo/</code>, C code in <code>export_*/</code>, every figure in <code>summary.json</code>.</p>"
+        f"<nav>{nav}</nav>{body}</body></html>"
+    )
+    (out / "index.html").write_text(page, encoding="utf-8")
+    summary["files"] = sorted(str(p.relative_to(out)) for p in out.rglob("*") if p.is_file())
+    return summary

@@ -1,0 +1,167 @@
+"""The report of ``hoistcable run`` on a reduced case: every section, valid images, and
+summary.json agreeing with the page."""
+
+import json
+import os
+import shutil
+import subprocess
+from html.parser import HTMLParser
+from pathlib import Path
+
+import pytest
+
+from analysis.report import ReportSettings, build_report
+from symbolic.errors import ParameterError
+
+SMALL = ReportSettings(
+    modes=6,
+    intervals=100,
+    convergence_modes=(4, 8),
+    front_betas=(0.1, 0.3),
+    front_jerks_m_s3=(0.8, 1.5),
+    export_modes=4,
+)
+SECTIONS = [
+    "design",
+    "tensions",
+    "profiles",
+    "metrics",
+    "responses",
+    "front",
+    "frequencies",
+    "reproduction",
+    "convergence",
+]
+
+
+class Page(HTMLParser):
+    def __init__(self) -> None:
+        super().__init__()
+        self.ids, self.images, self.tables = [], [], []
+        self._cell, self._row, self._table = None, None, None
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if "id" in a:
+            self.ids.append(a["id"])
+        if tag == "img":
+            self.images.append(a["src"])
+        if tag == "table":
+            self._table = {"class": a.get("class", ""), "rows": []}
+        if tag == "tr":
+            self._row = []
+        if tag in ("td", "th"):
+            self._cell = ""
+
+    def handle_data(self, data):
+        if self._cell is not None:
+            self._cell += data
+
+    def handle_endtag(self, tag):
+        if tag in ("td", "th") and self._row is not None:
+            self._row.append(self._cell)
+            self._cell = None
+        if tag == "tr" and self._table is not None:
+            self._table["rows"].append(self._row)
+        if tag == "table":
+            self.tables.append(self._table)
+
+
+@pytest.fixture(scope="module")
+def report(case, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("r") / "report"
+    build_report(case, folder, settings=SMALL)
+    page = Page()
+    page.feed((folder / "index.html").read_text())
+    return folder, page, json.loads((folder / "summary.json").read_text())
+
+
+def test_every_section_is_present(report):
+    _, page, _ = report
+    assert [s for s in SECTIONS if s not in page.ids] == []
+
+
+def test_images_exist_and_are_png(report):
+    folder, page, _ = report
+    assert len(page.images) == 7  # Fig. 3, Figs. 4-5, three Fig. 6, the front
+    for src in page.images:
+        data = (folder / src).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n", src
+
+
+def test_summary_agrees_with_the_page(report):
+    _, page, summary = report
+    metrics = next(t for t in page.tables if t["class"] == "metrics")
+    for row, expected in zip(metrics["rows"][1:], summary["metrics"], strict=True):
+        assert row[0] == expected["profile"]
+        assert float(row[1]) == pytest.approx(expected["flight_time_s"], rel=1e-3)  # 4 digits shown
+        assert float(row[7]) == pytest.approx(expected["residual_energy_J"], rel=1e-3)
+    repro = next(t for t in page.tables if "reproduction" in t["class"])
+    assert len(repro["rows"]) - 1 == len(summary["reproduction"])
+    for row, expected in zip(repro["rows"][1:], summary["reproduction"], strict=True):
+        assert row[1] == expected["quantity"]
+        assert float(row[4]) == pytest.approx(expected["value"], rel=1e-3, abs=1e-12)
+
+
+def test_outputs_beside_the_page(report):
+    folder, _, summary = report
+    assert len(list((folder / "servo").glob("*_1ms.csv"))) == 3
+    assert len(list((folder / "servo").glob("*_pvt_10ms.csv"))) == 3
+    assert list((folder / "export_prototype").glob("*.c")) and list(
+        (folder / "export_model").glob("*.c")
+    )
+    assert "summary.json" not in summary["files"] and "index.html" in summary["files"]
+
+
+def test_existing_folder_needs_force(case, report):
+    folder, _, _ = report
+    with pytest.raises(ParameterError, match="--force"):
+        build_report(case, folder, settings=SMALL)
+
+
+def _chromium() -> str | None:
+    return shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+def test_page_renders_in_headless_chromium(report, tmp_path):
+    browser = _chromium()
+    if browser is None:
+        pytest.skip("no chromium on this machine (apt-get install chromium to run this test)")
+    folder, _, _ = report
+    shot = tmp_path / "page.png"
+    flags = [
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        f"--user-data-dir={tmp_path / 'profile'}",
+    ]
+    done = subprocess.run(
+        [
+            browser,
+            *flags,
+            "--enable-logging=stderr",
+            "--v=0",
+            f"--screenshot={shot}",
+            "--window-size=1200,4000",
+            (folder / "index.html").as_uri(),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+        env={**os.environ, "HOME": str(tmp_path)},
+    )
+    assert shot.exists() and shot.read_bytes()[:4] == b"\x89PNG", done.stderr[-2000:]
+    console = [
+        line
+        for line in done.stderr.splitlines()
+        if "CONSOLE" in line and ("Error" in line or "error" in line)
+    ]
+    missing = [line for line in done.stderr.splitlines() if "ERR_FILE_NOT_FOUND" in line]
+    assert not console and not missing, console + missing
+    assert Path(shot).stat().st_size > 10_000
