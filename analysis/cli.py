@@ -281,6 +281,52 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_optimize(args: argparse.Namespace) -> int:
+    from planning.optimal import optimize_profile, verify_optimal
+
+    case = load_case(args.config)
+    system = case.target(args.target)
+    if args.output:
+        check_writable(args.output, force=args.force)
+    _progress(
+        f"optimizing ({args.objective}, n = {args.modes}, N = {args.intervals}); IPOPT iterations follow"
+    )
+    result = optimize_profile(
+        system,
+        objective=args.objective,
+        duration_s=args.duration,
+        modes=args.modes,
+        intervals=args.intervals,
+        energy_max_J=args.energy_max,
+        print_level=0 if args.json else 5,
+    )
+    check = verify_optimal(result, system, modes=args.check_modes)
+    if args.output:
+        result.profile.save(args.output, force=args.force)
+    if args.plot:
+        from analysis.plots import plot_profiles, save_figure
+        from planning.quintic import quintic_for
+
+        fig = plot_profiles(
+            {"optimal": result.profile, "quintic": quintic_for(system.elevator)},
+            f"Optimal profile ({args.objective})",
+        )
+        save_figure(fig, args.plot, force=args.force)
+    summary = {**result.summary(), "check": check}
+    if args.json:
+        print(json.dumps(summary, indent=2, default=str))
+    else:
+        print(
+            f"{result.status} in {result.iterations} iterations, {result.solve_time_s:.1f} s (+ {result.build_time_s:.1f} s to build)\n"
+            f"flight time {result.profile.duration_s:.4g} s; residual energy in the NLP's model "
+            f"{result.residual_energy_nlp_J:.5g} J against {result.quintic_residual_energy_nlp_J:.5g} J for the quintic "
+            f"(gain {summary['gain_nlp_percent']:.2f} %)\n"
+            f"re-simulated with CVODES at n = {check['check_modes']}: {check['residual_energy_J']:.5g} J against "
+            f"{check['quintic_residual_energy_J']:.5g} J (gain {check['gain_percent']:.2f} %); limits held: {check['within_limits']}"
+        )
+    return 0
+
+
 def _progress(text: str) -> None:
     print(text, file=sys.stderr, flush=True)
 
@@ -428,6 +474,35 @@ def _parser() -> argparse.ArgumentParser:
         "-o", "--output", default="report", metavar="DIR", help="report folder (default report/)"
     )
     p.add_argument("--force", action="store_true", help="replace an existing report folder")
+
+    p = command("optimize", "a vibration-optimal profile (CasADi + IPOPT)", _cmd_optimize)
+    p.add_argument("--target", choices=("prototype", "model"), default="prototype")
+    p.add_argument(
+        "--objective", choices=("final-energy", "integral", "min-time"), default="final-energy"
+    )
+    p.add_argument(
+        "--duration",
+        type=float,
+        default=None,
+        metavar="T",
+        help="flight time [s] (default: the quintic's)",
+    )
+    p.add_argument(
+        "--energy-max", type=float, default=None, metavar="J", help="E(T) bound for min-time [J]"
+    )
+    p.add_argument(
+        "--modes", type=int, default=30, metavar="N", help="cable modes in the NLP (default 30)"
+    )
+    p.add_argument(
+        "--intervals", type=int, default=40, metavar="N", help="jerk intervals (default 40)"
+    )
+    p.add_argument(
+        "--check-modes", type=int, default=60, help="modes of the CVODES re-simulation (default 60)"
+    )
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("-o", "--output", metavar="FILE.json", help="save the optimal profile")
+    p.add_argument("--plot", metavar="FILE.png", help="draw the optimal profile beside the quintic")
+    p.add_argument("--force", action="store_true", help="replace existing output files")
 
     p = command("servo-table", "servo setpoints (cyclic CSV or PVT) for a drive", _cmd_servo_table)
     profile_options(p, default_target="model")

@@ -25,9 +25,21 @@ def cache_folder() -> Path:
     return Path(os.environ.get("HOISTCABLE_CACHE", Path.home() / ".cache" / "hoistcable"))
 
 
-def compiled(function: ca.Function, *, flags: tuple[str, ...] = ("-O2",)) -> ca.Function:
-    """``function`` compiled to C (with its Jacobian, which CVODES asks for at set-up), or
-    ``function`` itself with a one-line notice on stderr when no C compiler is found."""
+def compiled(
+    function: ca.Function,
+    *,
+    flags: tuple[str, ...] = ("-O2",),
+    expand: bool = True,
+    derivatives: tuple[str, ...] = ("jacobian",),
+) -> ca.Function:
+    """``function`` compiled to C, or ``function`` itself with a one-line notice on stderr
+    when no C compiler is found.
+
+    ``expand`` turns an MX function into SX first (fast code, but loops such as
+    ``mapaccum`` unroll: keep False for those). ``derivatives`` lists what to generate
+    with it: ``jacobian`` (CVODES asks for it at set-up) and ``reverse`` (the adjoint that
+    reverse-mode gradients through the compiled function need).
+    """
     compiler = shutil.which(os.environ.get("CC", "gcc")) or shutil.which("cc")
     if compiler is None:
         print(
@@ -37,12 +49,15 @@ def compiled(function: ca.Function, *, flags: tuple[str, ...] = ("-O2",)) -> ca.
     fingerprint = hashlib.sha256(function.serialize().encode()).hexdigest()
     if fingerprint in _LOADED:
         return _LOADED[fingerprint]
-    expanded = function.expand() if function.is_a("MXFunction") else function
+    expanded = function.expand() if expand and function.is_a("MXFunction") else function
     name = expanded.name()
     with tempfile.TemporaryDirectory() as tmp:
         generator = ca.CodeGenerator(f"{name}.c")
         generator.add(expanded)
-        generator.add(expanded.jacobian())
+        if "jacobian" in derivatives:
+            generator.add(expanded.jacobian())
+        if "reverse" in derivatives:
+            generator.add(expanded.reverse(1))
         generator.generate(tmp + os.sep)
         source = Path(tmp, f"{name}.c").read_bytes()
         key = hashlib.sha256(

@@ -67,3 +67,18 @@ def test_05_export_jacobian(tmp_path):
     out = run("05_export_jacobian.py", str(tmp_path / "exp"))
     assert "shape (60, 4)" in out
     assert number_after(out, "|d q̈/d m_e| max") > 0  # m_e acts through m_e a (Eq. 19)
+
+
+def test_04_optimal_profile(tmp_path):
+    out = run(
+        "04_optimal_profile.py",
+        "--modes",
+        "6",
+        "--intervals",
+        "40",
+        "--check-modes",
+        "12",
+        str(tmp_path),
+    )
+    assert "Solve_Succeeded" in out and "gain over the quintic" in out
+    assert (tmp_path / "optimal_model_servo_1ms.csv").exists()

@@ -1,0 +1,366 @@
+"""Vibration-optimal movement profiles: CasADi + IPOPT (Sec. 7's cable model inside).
+
+Transcription: single shooting. The car is a chain of integrators (p, v, a) driven by a
+piecewise-constant jerk u_k on N equal intervals; the cable is the n-mode Galerkin model
+of :mod:`symbolic.galerkin`, with T0a from the system's tension law. Car and cable are
+integrated together by a fixed-step RK4 (exact for the car's cubic motion), M steps an
+interval with M set by the stability of the highest mode (h ω_max ≤ 2.5 of RK4's 2.8 on
+the imaginary axis). One interval is compiled to C with its adjoint and cached on disk;
+the N intervals are a ``mapaccum`` over it, so the gradient of the objective costs one
+reverse sweep, and IPOPT works with a limited-memory Hessian. Single shooting was chosen
+over multiple shooting because the latter's Jacobian needs each interval's full 2n x 2n
+transition matrix (a first trial here found it 30-40x dearer per iteration). The car's
+states at the nodes are linear in u and are written in closed form, so the constraints
+never pass through the cable model.
+
+Limits hold between the nodes too: a is linear in each interval, so |a| ≤ a_max at the
+nodes suffices; v is quadratic, so |v| ≤ v_max is imposed at the nodes and at three
+points inside every interval; |j| ≤ j_max bounds u itself.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from planning.limits import check_positive
+from planning.profile import PiecewiseProfile, ProfileError
+from planning.quintic import quintic_for
+from symbolic.compiled import compiled
+from symbolic.frequencies import galerkin_frequencies
+from symbolic.galerkin import energy_function, modal_ode
+from symbolic.parameters import System
+from symbolic.simulation import _initial_state, quartic_disturbance
+from symbolic.tension import top_of_car_tension
+
+__all__ = ["OBJECTIVES", "OptimalResult", "OptimizationError", "optimize_profile", "verify_optimal"]
+
+OBJECTIVES = ("final-energy", "integral", "min-time")
+VELOCITY_MARGIN = 1e-3  # the sampled |v| bound lies this fraction below v_max (see below)
+
+
+class OptimizationError(ProfileError):
+    """IPOPT did not solve the problem; the message carries its status."""
+
+
+@dataclass(frozen=True)
+class OptimalResult:
+    """The optimal profile with IPOPT's account of the solve and the energies in the NLP's
+    own model (``*_nlp_J``: the n-mode, RK4 model the optimiser saw)."""
+
+    profile: PiecewiseProfile
+    objective: str
+    status: str
+    success: bool
+    iterations: int
+    solve_time_s: float
+    build_time_s: float
+    modes: int
+    intervals: int
+    substeps: int
+    residual_energy_nlp_J: float
+    quintic_residual_energy_nlp_J: float
+    objective_value: float
+    info: dict[str, Any] = field(default_factory=dict)
+
+    def summary(self) -> dict[str, Any]:
+        out = {k: v for k, v in self.__dict__.items() if k != "profile"}
+        out["duration_s"] = self.profile.duration_s
+        out["gain_nlp_percent"] = 100 * (
+            1 - self.residual_energy_nlp_J / self.quintic_residual_energy_nlp_J
+        )
+        return out
+
+
+def _substeps(system: System, modes: int, h_max: float) -> int:
+    e = system.elevator
+    tension = (
+        e.nominal_tension_N * 1.25 + e.linear_density_kg_m * e.gravity_m_s2 * e.initial_length_m
+    )
+    f_max = galerkin_frequencies(
+        tension, e.linear_density_kg_m, e.bending_stiffness_N_m2, e.final_length_m, modes
+    )[-1]
+    return max(1, math.ceil(h_max * 2 * math.pi * f_max / 2.5))
+
+
+def _interval_function(system: System, n: int, substeps: int) -> ca.Function:
+    """x_next = interval(x, u, h): RK4 over one interval of length h at jerk u."""
+    e = system.elevator
+    p = ca.DM([e.linear_density_kg_m, e.bending_stiffness_N_m2, e.gravity_m_s2, e.gravity_sign])
+    ode = modal_ode(n)  # MX: the dense products stay loops in the generated C
+    X, u, hs = ca.MX.sym("X", 3 + 2 * n), ca.MX.sym("u"), ca.MX.sym("hs")
+
+    def f(X):
+        pos, vel, acc = X[0], X[1], X[2]
+        l = e.initial_length_m - pos
+        return ca.vertcat(
+            vel, acc, u, ode(X[3:], l, -vel, -acc, top_of_car_tension(system, l, -acc), p)
+        )
+
+    k1 = f(X)
+    k2 = f(X + hs / 2 * k1)
+    k3 = f(X + hs / 2 * k2)
+    k4 = f(X + hs * k3)
+    step = ca.Function("rk4", [X, u, hs], [X + hs / 6 * (k1 + 2 * k2 + 2 * k3 + k4)])
+    Xm, um, hm = ca.MX.sym("X", 3 + 2 * n), ca.MX.sym("u"), ca.MX.sym("h")
+    out = step.mapaccum("substeps", substeps)(
+        Xm, ca.repmat(um, 1, substeps), ca.repmat(hm / substeps, 1, substeps)
+    )
+    name = f"interval_{system.name}_n{n}_m{substeps}"
+    interval = ca.Function(name, [Xm, um, hm], [out[:, -1]], ["x", "u", "h"], ["x_next"])
+    return compiled(interval, expand=False, derivatives=("reverse",))
+
+
+def _car_nodes(U: ca.MX, h: Any, N: int) -> tuple[list, list, list]:
+    """p, v, a at the N + 1 nodes for jerk U (exact integration), starting at rest."""
+    p, v, a = [ca.MX(0)], [ca.MX(0)], [ca.MX(0)]
+    for k in range(N):
+        u = U[k]
+        p.append(p[k] + v[k] * h + a[k] * h**2 / 2 + u * h**3 / 6)
+        v.append(v[k] + a[k] * h + u * h**2 / 2)
+        a.append(a[k] + u * h)
+    return p, v, a
+
+
+def _warm_start(system: System, N: int, T: float, beta: float = 1 / 6) -> np.ndarray:
+    """Piecewise-constant jerk whose acceleration at the nodes is the quintic's, stretched
+    to the flight time T."""
+    e = system.elevator
+    q = quintic_for(e, beta)
+    t = np.linspace(0, q.duration_s, N + 1)
+    scale = q.duration_s / T
+    return np.diff(q.acceleration(t)) / (T / N) * scale**2
+
+
+def optimize_profile(
+    system: System,
+    *,
+    objective: str = "final-energy",
+    duration_s: float | None = None,
+    modes: int = 10,
+    intervals: int = 40,
+    max_jerk_m_s3: float | None = None,
+    energy_max_J: float | None = None,
+    comfort_weight: float = 0.0,
+    max_iter: int = 300,
+    print_level: int = 0,
+) -> OptimalResult:
+    """A rest-to-rest profile over the system's travel that minimises ``objective``:
+
+    ``final-energy``  E(T), the vibration energy at arrival, for the flight time T;
+    ``integral``      ∫ E dt over the movement (trapezoid on the nodes), for T;
+    ``min-time``      the shortest T with E(T) ≤ ``energy_max_J``.
+
+    under |v| ≤ v_max, |a| ≤ a_max (the system's) and |j| ≤ ``max_jerk_m_s3`` (default:
+    the quintic's peak jerk, so the quintic is feasible). ``comfort_weight`` adds
+    w ∫ j² dt to any objective. T defaults to the quintic's flight time. Warm start: the
+    quintic. A solve that IPOPT does not report as successful raises OptimizationError.
+    """
+    if objective not in OBJECTIVES:
+        raise ProfileError(f"objective = {objective!r}: must be one of {', '.join(OBJECTIVES)}")
+    e = system.elevator
+    quintic = quintic_for(e)
+    T_ref = (
+        quintic.duration_s if duration_s is None else check_positive("duration_s", duration_s, "s")
+    )
+    j_max = (
+        quintic.peak_jerk_m_s3
+        if max_jerk_m_s3 is None
+        else check_positive("max_jerk_m_s3", max_jerk_m_s3, "m/s^3")
+    )
+    if not isinstance(intervals, int) or intervals < 4:
+        raise ProfileError(f"intervals = {intervals!r}: must be a whole number >= 4")
+    if objective == "min-time":
+        if energy_max_J is None:
+            raise ProfileError("energy_max_J is needed for objective 'min-time'")
+        energy_max_J = check_positive("energy_max_J", energy_max_J, "J")
+    N, n = intervals, modes
+    T_max = 1.5 * T_ref if objective == "min-time" else T_ref
+    M = _substeps(system, n, T_max / N)
+    started = time.perf_counter()
+    interval = _interval_function(system, n, M)
+    U = ca.MX.sym("U", N)
+    T = ca.MX.sym("T") if objective == "min-time" else ca.MX(T_ref)
+    h = T / N
+    x0 = np.concatenate(
+        [
+            [0.0, 0.0, 0.0],
+            _initial_state(
+                n,
+                e.initial_length_m,
+                0.0,
+                quartic_disturbance(system.disturbance.amplitude_m),
+                None,
+            ),
+        ]
+    )
+    trajectory = interval.mapaccum("trajectory", N)(x0, U.T, ca.repmat(h, 1, N))
+    p = ca.DM([e.linear_density_kg_m, e.bending_stiffness_N_m2, e.gravity_m_s2, e.gravity_sign])
+    energy = energy_function(n)
+    T_end = float(top_of_car_tension(system, e.final_length_m, 0.0))
+    final = energy(trajectory[3:, -1], e.final_length_m, 0, 0, T_end, p)
+    pos, vel, acc = _car_nodes(U, h, N)
+    if objective == "integral":
+        states = ca.horzcat(ca.DM(x0), trajectory)
+        ls = e.initial_length_m - ca.horzcat(*pos)
+        vs, accs = -ca.horzcat(*vel), -ca.horzcat(*acc)
+        T0as = top_of_car_tension(system, ls, accs)
+        Ek = energy.map(N + 1)(states[3:, :], ls, vs, accs, T0as, ca.repmat(p, 1, N + 1))
+        cost = h * (ca.sum2(Ek) - 0.5 * (Ek[0] + Ek[-1]))
+    elif objective == "min-time":
+        cost = T
+    else:
+        cost = final
+    if comfort_weight:
+        cost = cost + comfort_weight * h * ca.sumsqr(U)
+    g, lbg, ubg = [pos[-1] - e.travel_m, vel[-1], acc[-1]], [0.0] * 3, [0.0] * 3
+    for k in range(1, N):
+        g += [vel[k], acc[k]]
+        lbg += [-e.max_velocity_m_s, -e.max_acceleration_m_s2]
+        ubg += [e.max_velocity_m_s, e.max_acceleration_m_s2]
+    # v is quadratic with |v''| = |u| ≤ j_max: between samples Δ apart it rises at most
+    # j_max Δ²/8 above them, so the samples keep that margin and |v| ≤ v_max holds exactly;
+    # Δ is chosen so that the margin is at most VELOCITY_MARGIN v_max
+    spacing_max = math.sqrt(8 * VELOCITY_MARGIN * e.max_velocity_m_s / j_max)
+    samples = max(4, math.ceil(T_max / N / spacing_max))
+    inside = [i / samples for i in range(1, samples)]
+    v_sample = e.max_velocity_m_s - j_max * (T_max / N / samples) ** 2 / 8
+    for k in range(N):
+        for s in inside:
+            tau = s * h
+            g.append(vel[k] + acc[k] * tau + U[k] * tau**2 / 2)
+            lbg.append(-v_sample)
+            ubg.append(v_sample)
+    for k in range(1, N):
+        lbg[3 + 2 * (k - 1)], ubg[3 + 2 * (k - 1)] = -v_sample, v_sample
+    x, lbx, ubx = U, [-j_max] * N, [j_max] * N
+    u0 = _warm_start(system, N, T_ref)
+    start = list(np.clip(u0, -j_max, j_max))
+    if objective == "min-time":
+        g.append(final)
+        lbg.append(0.0)
+        ubg.append(energy_max_J)
+        x = ca.vertcat(U, T)
+        lbx, ubx, start = [*lbx, 0.5 * T_ref], [*ubx, T_max], [*start, T_ref]
+    nlp = {"x": x, "f": cost, "g": ca.vertcat(*g)}
+    options = {
+        "ipopt.hessian_approximation": "limited-memory",
+        "ipopt.print_level": print_level,
+        "ipopt.max_iter": max_iter,
+        "ipopt.tol": 1e-8,
+        "ipopt.acceptable_tol": 1e-6,
+        "ipopt.bound_relax_factor": 0.0,  # the limits are hard: no relaxation by 1e-8
+        "print_time": False,
+    }
+    solver = ca.nlpsol("optimal_profile", "ipopt", nlp, options)
+    evaluate = ca.Function("evaluate", [x], [final, cost])
+    build = time.perf_counter() - started
+    started = time.perf_counter()
+    solution = solver(x0=start, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+    solve = time.perf_counter() - started
+    stats = solver.stats()
+    if not stats["success"]:
+        hint = ""
+        if "Infeasible" in stats["return_status"]:
+            hint = (
+                f"; with N = {N} intervals of {T_ref / N:.3g} s the jerk steps may be too coarse "
+                "to make the trip in time: try more intervals or a longer duration"
+            )
+        raise OptimizationError(
+            f"IPOPT did not solve the {objective} problem: {stats['return_status']} after "
+            f"{stats['iter_count']} iterations (n = {n}, N = {N}){hint}"
+        )
+    xs = np.asarray(solution["x"]).ravel()
+    u = xs[:N]
+    T_opt = float(xs[N]) if objective == "min-time" else T_ref
+    profile = _profile_from_jerk(
+        u,
+        T_opt,
+        {
+            "planner": f"IPOPT, objective {objective}",
+            "modes": n,
+            "intervals": N,
+            "max_jerk_m_s3": j_max,
+            "travel_m": e.travel_m,
+        },
+    )
+    E_opt, J = (float(v) for v in evaluate(xs))
+    quintic_start = (
+        _warm_start(system, N, T_ref)
+        if objective != "min-time"
+        else np.r_[_warm_start(system, N, T_ref), T_ref]
+    )
+    E_q = float(evaluate(quintic_start)[0])
+    return OptimalResult(
+        profile=profile,
+        objective=objective,
+        status=stats["return_status"],
+        success=True,
+        iterations=int(stats["iter_count"]),
+        solve_time_s=solve,
+        build_time_s=build,
+        modes=n,
+        intervals=N,
+        substeps=M,
+        residual_energy_nlp_J=E_opt,
+        quintic_residual_energy_nlp_J=E_q,
+        objective_value=J,
+        info={"max_jerk_m_s3": j_max, "duration_s": T_opt},
+    )
+
+
+def _profile_from_jerk(u: np.ndarray, T: float, info: dict[str, Any]) -> PiecewiseProfile:
+    """The piecewise-cubic position of a piecewise-constant jerk, starting at rest."""
+    N = u.size
+    h = T / N
+    rows, p, v, a = [], 0.0, 0.0, 0.0
+    for uk in u:
+        rows.append([p, v, a / 2, uk / 6])
+        p, v, a = p + v * h + a * h * h / 2 + uk * h**3 / 6, v + a * h + uk * h * h / 2, a + uk * h
+    return PiecewiseProfile(np.linspace(0.0, T, N + 1), np.array(rows), kind="optimal", info=info)
+
+
+def verify_optimal(
+    result: OptimalResult, system: System, *, modes: int | None = None
+) -> dict[str, Any]:
+    """Simulate the optimal profile and the quintic of the same system again with CVODES
+    (default: twice the NLP's modes) and check the limits on the exact polynomial pieces.
+
+    Returns the residual energies and the gain over the quintic in the NLP's model and in
+    the re-simulation; the gain at more modes is the one to trust.
+    """
+    from planning.motion import car_motion
+    from symbolic.simulation import simulate
+
+    e = system.elevator
+    modes = 2 * result.modes if modes is None else modes
+    quintic = quintic_for(e)
+    energies = {}
+    for name, profile in (("optimal", result.profile), ("quintic", quintic)):
+        end = max(profile.end_time_s, result.profile.end_time_s)
+        r = simulate(
+            system, car_motion(profile, e.initial_length_m), end, modes=modes, intervals=400
+        )
+        energies[name] = float(r.energy_J[-1])
+    prof = result.profile
+    return {
+        "check_modes": modes,
+        "residual_energy_J": energies["optimal"],
+        "quintic_residual_energy_J": energies["quintic"],
+        "gain_percent": 100 * (1 - energies["optimal"] / energies["quintic"]),
+        "gain_nlp_percent": result.summary()["gain_nlp_percent"],
+        "peak_velocity_m_s": prof.peak_velocity_m_s,
+        "peak_acceleration_m_s2": prof.peak_acceleration_m_s2,
+        "peak_jerk_m_s3": prof.peak_jerk_m_s3,
+        "within_limits": bool(
+            prof.peak_velocity_m_s <= e.max_velocity_m_s * (1 + 1e-9)
+            and prof.peak_acceleration_m_s2 <= e.max_acceleration_m_s2 * (1 + 1e-9)
+            and prof.peak_jerk_m_s3 <= result.info["max_jerk_m_s3"] * (1 + 1e-9)
+        ),
+        "end_position_error_m": abs(prof.end_position_m - e.travel_m),
+    }

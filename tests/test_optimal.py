@@ -1,0 +1,92 @@
+"""The NLP-optimal profiles (issue 7): feasibility on the exact pieces, rest to rest, no
+worse than the warm start, re-simulation with CVODES, clear failure."""
+
+import numpy as np
+import pytest
+
+from planning.optimal import OptimizationError, optimize_profile, verify_optimal
+from planning.profile import PiecewiseProfile, ProfileError
+
+SMALL = {"modes": 6, "intervals": 40}
+
+
+@pytest.fixture(scope="module")
+def result(case):
+    return optimize_profile(case.prototype, **SMALL)
+
+
+def test_solved_and_rest_to_rest(case, result):
+    assert result.success and result.status == "Solve_Succeeded"
+    p = result.profile
+    assert p.kind == "optimal" and p.duration_s == pytest.approx(38.0)
+    assert p.end_position_m == pytest.approx(150.0, abs=1e-6)
+    assert (
+        abs(p.velocity(p.end_time_s - 1e-12)) < 1e-6
+        and abs(p.acceleration(p.end_time_s - 1e-12)) < 1e-6
+    )
+
+
+def test_limits_hold_between_the_nodes(case, result):
+    # peaks from the exact polynomial pieces, not the NLP's nodes; IPOPT's bound relaxation
+    # is off, so only its constraint tolerance (1e-8) remains
+    p, e = result.profile, case.prototype.elevator
+    assert p.peak_velocity_m_s <= e.max_velocity_m_s * (1 + 1e-8)
+    assert p.peak_acceleration_m_s2 <= e.max_acceleration_m_s2 * (1 + 1e-8)
+    assert p.peak_jerk_m_s3 <= 0.84375 * (1 + 1e-8)  # the quintic's peak jerk, the default
+    t = np.linspace(0, 38, 200001)
+    assert np.max(np.abs(p.velocity(t))) <= p.peak_velocity_m_s * (1 + 1e-12)
+
+
+def test_no_worse_than_the_warm_start(result):
+    # the warm start is the quintic's acceleration at the nodes; IPOPT only descends
+    assert result.residual_energy_nlp_J <= result.quintic_residual_energy_nlp_J
+    assert result.summary()["gain_nlp_percent"] > 1.0
+
+
+def test_resimulated_with_more_modes(case, result):
+    check = verify_optimal(result, case.prototype, modes=12)
+    assert check["within_limits"] and check["end_position_error_m"] < 1e-6
+    assert check["check_modes"] == 12
+    # the gain shrinks when the check uses more modes (the issue's first trial saw it too);
+    # the result reports both so that nobody trusts the NLP's own figure alone
+    assert check["gain_percent"] < check["gain_nlp_percent"]
+
+
+def test_round_trip_as_json(result, tmp_path):
+    path = result.profile.save(tmp_path / "opt.json")
+    back = PiecewiseProfile.load(path)
+    np.testing.assert_array_equal(back.coefficients, result.profile.coefficients)
+
+
+def test_infeasible_grid_is_explained(case):
+    # 38 s needs jerk ramps of about the quintic's 1.33 s; 1.58 s steps cannot make it
+    with pytest.raises(OptimizationError, match=r"Infeasible_Problem_Detected.*too coarse"):
+        optimize_profile(case.prototype, modes=4, intervals=24)
+
+
+def test_failed_solve_is_an_error(case):
+    with pytest.raises(
+        OptimizationError,
+        match="IPOPT did not solve the final-energy problem: Maximum_Iterations_Exceeded",
+    ):
+        optimize_profile(case.prototype, max_iter=2, **SMALL)
+
+
+def test_integral_and_min_time(case, result):
+    integral = optimize_profile(case.prototype, objective="integral", **SMALL)
+    assert integral.success and integral.profile.duration_s == pytest.approx(38.0)
+    # a binding bound: 1 % less energy than the warm start; it holds at the optimum
+    bound = 0.99 * result.quintic_residual_energy_nlp_J
+    tight = optimize_profile(case.prototype, objective="min-time", energy_max_J=bound, **SMALL)
+    assert tight.residual_energy_nlp_J <= bound * (1 + 1e-6)
+    # a loose bound: the fastest feasible trip on this grid, quicker than the quintic's 38 s
+    # and never quicker than ruckig's time-optimal 37.56 s at the same limits
+    loose = optimize_profile(case.prototype, objective="min-time", energy_max_J=10 * bound, **SMALL)
+    assert 37.5555 < loose.profile.duration_s < 38.0
+
+
+def test_bad_inputs(case):
+    with pytest.raises(ProfileError, match="objective"):
+        optimize_profile(case.prototype, objective="fast")
+    with pytest.raises(ProfileError, match="energy_max_J"):
+        optimize_profile(case.prototype, objective="min-time")
