@@ -327,6 +327,36 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_tradeoff(args: argparse.Namespace) -> int:
+    from analysis.tradeoff import plot_tradeoff, tradeoff
+
+    case = load_case(args.config)
+    if args.plot:
+        check_writable(args.plot, force=args.force)
+    durations = [float(x) for x in args.durations.split(",")]
+    points = tradeoff(
+        case.target(args.target),
+        durations_s=durations,
+        check_modes=args.modes,
+        nlp_modes=args.modes,
+        intervals=args.intervals,
+        progress=_progress,
+    )
+    if args.plot:
+        from analysis.plots import save_figure
+
+        save_figure(plot_tradeoff(points), args.plot, force=args.force)
+    if args.json:
+        print(json.dumps(points, indent=2))
+    else:
+        print(f"{'kind':8} {'parameter':>10} {'T [s]':>8} {'E(T) [J]':>10}")
+        for p in points:
+            print(
+                f"{p['kind']:8} {p['parameter']:>10.4g} {p['flight_time_s']:>8.3f} {p['residual_energy_J']:>10.5g} {p['note'][:60]}"
+            )
+    return 0
+
+
 def _progress(text: str) -> None:
     print(text, file=sys.stderr, flush=True)
 
@@ -503,6 +533,21 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", metavar="FILE.json", help="save the optimal profile")
     p.add_argument("--plot", metavar="FILE.png", help="draw the optimal profile beside the quintic")
     p.add_argument("--force", action="store_true", help="replace existing output files")
+
+    p = command(
+        "tradeoff",
+        "residual vibration against flight time: optimal, quintic over β, ruckig",
+        _cmd_tradeoff,
+    )
+    p.add_argument("--target", choices=("prototype", "model"), default="prototype")
+    p.add_argument(
+        "--durations", default="38,39,40,42", help="flight times of the optimal profiles [s]"
+    )
+    p.add_argument("--modes", type=int, default=30, metavar="N")
+    p.add_argument("--intervals", type=int, default=40)
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--plot", metavar="FILE.png", help="draw the front")
+    p.add_argument("--force", action="store_true", help="replace an existing plot")
 
     p = command("servo-table", "servo setpoints (cyclic CSV or PVT) for a drive", _cmd_servo_table)
     profile_options(p, default_target="model")

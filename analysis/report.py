@@ -26,9 +26,10 @@ from analysis.plots import plot_comparison, plot_profiles, plot_tensions, save_f
 from analysis.profile_report import COMFORT_JERK_M_S3
 from analysis.reproduction import build_table
 from analysis.tension_study import tension_study
+from analysis.tradeoff import plot_tradeoff, tradeoff
 from planning.catalog import named_profile
 from planning.metrics import ride_metrics
-from planning.motion import car_motion
+from planning.optimal import optimize_profile
 from planning.profile import PiecewiseProfile
 from planning.quintic import PAPER_BETA, quintic_for
 from planning.ruckig_trajectory import plan_ruckig
@@ -37,7 +38,6 @@ from planning.servo import pvt_table, servo_table, write_servo_table
 from symbolic.errors import ParameterError
 from symbolic.export import write_export
 from symbolic.parameters import Case
-from symbolic.simulation import simulate
 
 __all__ = ["ReportSettings", "build_report"]
 
@@ -52,6 +52,9 @@ class ReportSettings:
     front_betas: tuple[float, ...] = (0.05, 0.1, 1 / 6, 0.25, 0.35, 0.5)
     front_jerks_m_s3: tuple[float, ...] = (0.4, 0.6, 0.84375, 1.2, 1.5, 2.5)
     export_modes: int = 30
+    optimal_modes: int = 30
+    optimal_intervals: int = 40
+    front_durations_s: tuple[float, ...] = (38.0, 39.0, 40.0, 42.0)
     extra_profiles: dict[str, PiecewiseProfile] = field(default_factory=dict)
 
 
@@ -65,74 +68,14 @@ def _prototype_profiles(case: Case, settings: ReportSettings) -> dict[str, Piece
             quintic.travel_m, v, a, COMFORT_JERK_M_S3
         ),
     }
+    result = optimize_profile(
+        case.prototype, modes=settings.optimal_modes, intervals=settings.optimal_intervals
+    )
+    profiles[f"optimal, E(T), n = {settings.optimal_modes}, N = {settings.optimal_intervals}"] = (
+        result.profile
+    )
     profiles.update(settings.extra_profiles)
     return profiles
-
-
-def _residual_energy(
-    case: Case, profile: PiecewiseProfile, modes: int, intervals: int
-) -> tuple[float, float]:
-    """Energy at arrival [J] and peak particle displacement [m] of the prototype."""
-    r = simulate(
-        case.prototype,
-        car_motion(profile, case.prototype.elevator.initial_length_m),
-        profile.end_time_s,
-        modes=modes,
-        intervals=intervals,
-    )
-    return float(r.energy_J[-1]), float(np.max(np.abs(r.particle_displacement_m)))
-
-
-def _front(
-    case: Case, settings: ReportSettings, progress: Callable[[str], None]
-) -> list[dict[str, Any]]:
-    """Residual energy against flight time: the quintic over β and ruckig over its jerk."""
-    e = case.prototype.elevator
-    points = []
-    steps = [("quintic", b) for b in settings.front_betas] + [
-        ("ruckig", j) for j in settings.front_jerks_m_s3
-    ]
-    for kind, value in steps:
-        if kind == "quintic":
-            profile = quintic_for(e, value)
-        else:
-            profile = plan_ruckig(e.travel_m, e.max_velocity_m_s, e.max_acceleration_m_s2, value)
-        energy, _ = _residual_energy(
-            case, profile, settings.modes, max(200, settings.intervals // 5)
-        )
-        points.append(
-            {
-                "kind": kind,
-                "parameter": value,
-                "flight_time_s": profile.duration_s,
-                "residual_energy_J": energy,
-            }
-        )
-        progress(
-            f"front: {kind} {value:.4g}: T = {profile.duration_s:.3f} s, E(T) = {energy:.4g} J"
-        )
-    return points
-
-
-def _plot_front(points: list[dict[str, Any]]):
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6.5, 4.0))
-    for kind, marker in (("quintic", "o-"), ("ruckig", "s-")):
-        pts = sorted((p for p in points if p["kind"] == kind), key=lambda p: p["flight_time_s"])
-        label = "quintic over β" if kind == "quintic" else "ruckig over the jerk limit"
-        ax.plot(
-            [p["flight_time_s"] for p in pts],
-            [p["residual_energy_J"] for p in pts],
-            marker,
-            label=label,
-        )
-    ax.set_xlabel("flight time T [s]")
-    ax.set_ylabel("residual energy E(T) [J]")
-    ax.set_title("Flight time against residual vibration (prototype)")
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    return fig
 
 
 def _fmt(value: Any, digits: int = 4) -> str:
@@ -375,12 +318,24 @@ def _compute_and_write(
     )
 
     progress("flight time / residual vibration front ...")
-    front = _front(case, settings, progress)
+    front = tradeoff(
+        case.prototype,
+        durations_s=settings.front_durations_s,
+        betas=settings.front_betas,
+        jerks_m_s3=settings.front_jerks_m_s3,
+        check_modes=settings.modes,
+        nlp_modes=settings.optimal_modes,
+        intervals=settings.optimal_intervals,
+        progress=progress,
+    )
     summary["front"] = front
-    save_figure(_plot_front(front), figures / "front.png")
+    save_figure(plot_tradeoff(front), figures / "front.png")
     text = '<img src="figures/front.png" alt="front">' + _table(
-        ["kind", "β or jerk limit", "flight time [s]", "residual energy [J]"],
-        [[p["kind"], p["parameter"], p["flight_time_s"], p["residual_energy_J"]] for p in front],
+        ["kind", "β, jerk limit or T", "flight time [s]", "residual energy [J]", "note"],
+        [
+            [p["kind"], p["parameter"], p["flight_time_s"], p["residual_energy_J"], p["note"]]
+            for p in front
+        ],
     )
     sections.append(("front", "Flight time against residual vibration", text))
 

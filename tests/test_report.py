@@ -20,6 +20,9 @@ SMALL = ReportSettings(
     front_betas=(0.1, 0.3),
     front_jerks_m_s3=(0.8, 1.5),
     export_modes=4,
+    optimal_modes=4,
+    optimal_intervals=40,
+    front_durations_s=(38.0, 41.0),
 )
 SECTIONS = [
     "design",
@@ -83,7 +86,7 @@ def test_every_section_is_present(report):
 
 def test_images_exist_and_are_png(report):
     folder, page, _ = report
-    assert len(page.images) == 7  # Fig. 3, Figs. 4-5, three Fig. 6, the front
+    assert len(page.images) == 8  # Fig. 3, Figs. 4-5, four Fig. 6, the front
     for src in page.images:
         data = (folder / src).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n", src
@@ -105,8 +108,8 @@ def test_summary_agrees_with_the_page(report):
 
 def test_outputs_beside_the_page(report):
     folder, _, summary = report
-    assert len(list((folder / "servo").glob("*_1ms.csv"))) == 3
-    assert len(list((folder / "servo").glob("*_pvt_10ms.csv"))) == 3
+    assert len(list((folder / "servo").glob("*_1ms.csv"))) == 4  # quintic, two ruckig, optimal
+    assert len(list((folder / "servo").glob("*_pvt_10ms.csv"))) == 4
     assert list((folder / "export_prototype").glob("*.c")) and list(
         (folder / "export_model").glob("*.c")
     )

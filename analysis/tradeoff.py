@@ -1,0 +1,115 @@
+"""Flight time against residual vibration: the optimal profile over a sweep of flight times,
+the quintic over β and ruckig over its jerk limit, every point's residual energy E(T)
+evaluated the same way (CVODES with the same modes), so that the three fronts compare."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from planning.optimal import OptimizationError, optimize_profile
+from planning.profile import PiecewiseProfile
+from planning.quintic import quintic_for
+from planning.ruckig_trajectory import plan_ruckig
+from symbolic.parameters import System
+
+__all__ = ["plot_tradeoff", "tradeoff"]
+
+
+def _energy_at_arrival(system: System, profile: PiecewiseProfile, modes: int) -> float:
+    from planning.motion import car_motion
+    from symbolic.simulation import simulate
+
+    r = simulate(
+        system,
+        car_motion(profile, system.elevator.initial_length_m),
+        profile.end_time_s,
+        modes=modes,
+        intervals=200,
+    )
+    return float(r.energy_J[-1])
+
+
+def tradeoff(
+    system: System,
+    *,
+    durations_s: Sequence[float] = (38.0, 39.0, 40.0, 42.0),
+    betas: Sequence[float] = (0.05, 0.1, 1 / 6, 0.25, 0.35, 0.5),
+    jerks_m_s3: Sequence[float] = (0.4, 0.6, 0.84375, 1.2, 1.5, 2.5),
+    check_modes: int = 30,
+    nlp_modes: int = 30,
+    intervals: int = 40,
+    progress: Callable[[str], None] = lambda s: None,
+) -> list[dict[str, Any]]:
+    """Points (kind, parameter, flight time, residual energy) of the three fronts. The
+    optimal profiles keep the quintic's limits (its peak jerk); a flight time the grid of
+    jerk steps cannot make is reported as infeasible, not dropped silently."""
+    e = system.elevator
+    points: list[dict[str, Any]] = []
+
+    def add(kind: str, parameter: float, profile: PiecewiseProfile | None, note: str = "") -> None:
+        energy = (
+            _energy_at_arrival(system, profile, check_modes)
+            if profile is not None
+            else float("nan")
+        )
+        T = profile.duration_s if profile is not None else parameter
+        points.append(
+            {
+                "kind": kind,
+                "parameter": parameter,
+                "flight_time_s": T,
+                "residual_energy_J": energy,
+                "note": note,
+            }
+        )
+        progress(f"front: {kind} {parameter:.4g}: T = {T:.3f} s, E(T) = {energy:.4g} J {note}")
+
+    for beta in betas:
+        add("quintic", beta, quintic_for(e, beta))
+    for jerk in jerks_m_s3:
+        add(
+            "ruckig",
+            jerk,
+            plan_ruckig(e.travel_m, e.max_velocity_m_s, e.max_acceleration_m_s2, jerk),
+        )
+    for T in durations_s:
+        try:
+            result = optimize_profile(system, duration_s=T, modes=nlp_modes, intervals=intervals)
+            add("optimal", T, result.profile)
+        except OptimizationError as error:
+            add("optimal", T, None, f"infeasible: {error}")
+    return points
+
+
+def plot_tradeoff(points: list[dict[str, Any]]):
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.5, 4.0))
+    labels = {
+        "quintic": "quintic over β",
+        "ruckig": "ruckig over the jerk limit",
+        "optimal": "optimal (IPOPT), final energy",
+    }
+    for kind, marker in (("quintic", "o-"), ("ruckig", "s-"), ("optimal", "^-")):
+        pts = sorted(
+            (
+                p
+                for p in points
+                if p["kind"] == kind and p["residual_energy_J"] == p["residual_energy_J"]
+            ),
+            key=lambda p: p["flight_time_s"],
+        )
+        if pts:
+            ax.plot(
+                [p["flight_time_s"] for p in pts],
+                [p["residual_energy_J"] for p in pts],
+                marker,
+                label=labels[kind],
+            )
+    ax.set_xlabel("flight time T [s]")
+    ax.set_ylabel("residual energy E(T) [J]")
+    ax.set_title("Flight time against residual vibration")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    return fig
