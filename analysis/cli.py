@@ -288,9 +288,10 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
     system = case.target(args.target)
     if args.output:
         check_writable(args.output, force=args.force)
-    _progress(
-        f"optimizing ({args.objective}, n = {args.modes}, N = {args.intervals}); IPOPT iterations follow"
-    )
+    if not args.json:
+        _progress(
+            f"optimizing ({args.objective}, n = {args.modes}, N = {args.intervals}); IPOPT follows"
+        )
     result = optimize_profile(
         system,
         objective=args.objective,

@@ -254,6 +254,7 @@ def optimize_profile(
         "ipopt.max_iter": max_iter,
         "ipopt.tol": 1e-8,
         "ipopt.acceptable_tol": 1e-6,
+        "ipopt.sb": "yes",  # no banner: stdout may carry JSON
         "ipopt.bound_relax_factor": 0.0,  # the limits are hard: no relaxation by 1e-8
         "print_time": False,
     }

@@ -142,3 +142,37 @@ def test_convergence_small(capsys):
 def test_bad_modes_is_one_line(capsys):
     assert main(["simulate", "--modes", "0"]) == 2
     assert "modes = 0" in capsys.readouterr().err
+
+
+def test_optimize_json_and_profile_file(capsys, tmp_path):
+    out = tmp_path / "opt.json"
+    assert (
+        main(
+            [
+                "optimize",
+                "--modes",
+                "4",
+                "--intervals",
+                "40",
+                "--check-modes",
+                "8",
+                "--json",
+                "-o",
+                str(out),
+            ]
+        )
+        == 0
+    )
+    data = json.loads(capsys.readouterr().out)
+    assert data["success"] and data["status"] == "Solve_Succeeded"
+    assert data["check"]["within_limits"] and data["check"]["check_modes"] == 8
+    assert out.exists()
+    # the saved optimum is a profile like any other: the servo table takes it
+    table = tmp_path / "servo.csv"
+    assert main(["servo-table", "--kind", str(out), "--target", "prototype", "-o", str(table)]) == 0
+
+
+def test_optimize_failure_is_one_line(capsys):
+    assert main(["optimize", "--modes", "4", "--intervals", "20", "--json"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "IPOPT did not solve" in err[0]
