@@ -54,8 +54,31 @@ class ReportSettings:
     export_modes: int = 30
     optimal_modes: int = 30
     optimal_intervals: int = 40
+    robust_modes: int = 10
     front_durations_s: tuple[float, ...] = (38.0, 39.0, 40.0, 42.0)
     extra_profiles: dict[str, PiecewiseProfile] = field(default_factory=dict)
+
+
+def _robustness(
+    case: Case, settings: ReportSettings, progress: Callable[[str], None]
+) -> dict[str, Any]:
+    """The E(T) optimum and the robust optimum at the same n, with their mean and
+    worst-case energy amplification over all initial states (objective 4)."""
+    n, N = settings.robust_modes, settings.optimal_intervals
+    out = {}
+    for objective in ("final-energy", "robust"):
+        progress(f"optimal profile, objective {objective}, n = {n} ...")
+        r = optimize_profile(
+            case.prototype, objective=objective, modes=n, intervals=N, robust_metrics=True
+        )
+        out[objective] = {
+            **r.info["amplification"],
+            "residual_energy_nlp_J": r.residual_energy_nlp_J,
+            "warm_start_residual_energy_nlp_J": r.quintic_residual_energy_nlp_J,
+            "iterations": r.iterations,
+            "solve_time_s": r.solve_time_s,
+        }
+    return out
 
 
 def _prototype_profiles(case: Case, settings: ReportSettings) -> dict[str, PiecewiseProfile]:
@@ -338,6 +361,43 @@ def _compute_and_write(
         ],
     )
     sections.append(("front", "Flight time against residual vibration", text))
+
+    robust = _robustness(case, settings, progress)
+    summary["robustness"] = robust
+    rows = [
+        [
+            "warm start (the quintic's accelerations)",
+            robust["final-energy"]["warm_start_residual_energy_nlp_J"],
+            robust["final-energy"]["warm_start"]["mean"],
+            robust["final-energy"]["warm_start"]["worst"],
+        ]
+    ]
+    for objective, label in (
+        ("final-energy", "optimal for E(T) of the assumed disturbance"),
+        ("robust", "optimal for the mean amplification"),
+    ):
+        r = robust[objective]
+        rows.append(
+            [label, r["residual_energy_nlp_J"], r["optimal"]["mean"], r["optimal"]["worst"]]
+        )
+    text = _table(
+        [
+            "profile",
+            "E(T), assumed disturbance [J]",
+            "mean amplification E(T)/E(0)",
+            "worst amplification",
+        ],
+        rows,
+    )
+    text += (
+        f"<p>In the NLP's model with n = {settings.robust_modes}. The E(T) optimum lowers the energy left "
+        "by the one disturbance it was planned for, partly by exploiting that disturbance's phase; "
+        "over all initial states of the cable it can leave more (compare its mean and worst "
+        "amplification with the warm start's). A planner who does not know the cable's state at "
+        "departure should trust the robust optimum, or the quintic where the robust optimum "
+        "gains little.</p>"
+    )
+    sections.append(("robustness", "Which optimum to trust", text))
 
     progress("frequencies (Appendix A) ...")
     freqs = {t: frequency_table(case.target(t)) for t in ("prototype", "model")}

@@ -40,7 +40,7 @@ from symbolic.tension import top_of_car_tension
 
 __all__ = ["OBJECTIVES", "OptimalResult", "OptimizationError", "optimize_profile", "verify_optimal"]
 
-OBJECTIVES = ("final-energy", "integral", "min-time")
+OBJECTIVES = ("final-energy", "integral", "min-time", "robust")
 VELOCITY_MARGIN = 1e-3  # the sampled |v| bound lies this fraction below v_max (see below)
 
 
@@ -149,12 +149,15 @@ def optimize_profile(
     comfort_weight: float = 0.0,
     max_iter: int = 300,
     print_level: int = 0,
+    robust_metrics: bool = False,
 ) -> OptimalResult:
     """A rest-to-rest profile over the system's travel that minimises ``objective``:
 
     ``final-energy``  E(T), the vibration energy at arrival, for the flight time T;
     ``integral``      ∫ E dt over the movement (trapezoid on the nodes), for T;
-    ``min-time``      the shortest T with E(T) ≤ ``energy_max_J``.
+    ``min-time``      the shortest T with E(T) ≤ ``energy_max_J``;
+    ``robust``        the mean energy amplification E(T)/E(0) over all initial states of
+                      the cable (see :func:`_energy_weights`), for T.
 
     under |v| ≤ v_max, |a| ≤ a_max (the system's) and |j| ≤ ``max_jerk_m_s3`` (default:
     the quintic's peak jerk, so the quintic is feasible). ``comfort_weight`` adds
@@ -205,7 +208,12 @@ def optimize_profile(
     T_end = float(top_of_car_tension(system, e.final_length_m, 0.0))
     final = energy(trajectory[3:, -1], e.final_length_m, 0, 0, T_end, p)
     pos, vel, acc = _car_nodes(U, h, N)
-    if objective == "integral":
+    amplification = None
+    if objective == "robust" or robust_metrics:
+        amplification = _amplification_function(system, n, interval, N)
+    if objective == "robust":
+        cost = amplification(U, T)[0]
+    elif objective == "integral":
         states = ca.horzcat(ca.DM(x0), trajectory)
         ls = e.initial_length_m - ca.horzcat(*pos)
         vs, accs = -ca.horzcat(*vel), -ca.horzcat(*acc)
@@ -297,6 +305,17 @@ def optimize_profile(
         else np.r_[_warm_start(system, N, T_ref), T_ref]
     )
     E_q = float(evaluate(quintic_start)[0])
+    robust = {}
+    if amplification is not None:
+        for label, controls, duration in (
+            ("optimal", u, T_opt),
+            ("warm_start", _warm_start(system, N, T_ref), T_ref),
+        ):
+            mean, A = amplification(controls, duration)
+            robust[label] = {
+                "mean": float(mean),
+                "worst": float(np.linalg.eigvalsh(np.array(A)).max()),
+            }
     return OptimalResult(
         profile=profile,
         objective=objective,
@@ -311,7 +330,49 @@ def optimize_profile(
         residual_energy_nlp_J=E_opt,
         quintic_residual_energy_nlp_J=E_q,
         objective_value=J,
-        info={"max_jerk_m_s3": j_max, "duration_s": T_opt},
+        info={"max_jerk_m_s3": j_max, "duration_s": T_opt, "amplification": robust},
+    )
+
+
+def _energy_weights(system: System, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """W0, WT with E = ½ xᵀ W x for the cable at rest at l0 and at l_end (Eq. 61 with
+    l̇ = l̈ = 0: blockdiag(S, ρ I))."""
+    from symbolic.galerkin import system_matrices
+
+    e = system.elevator
+    p = [e.linear_density_kg_m, e.bending_stiffness_N_m2, e.gravity_m_s2, e.gravity_sign]
+    out = []
+    for l in (e.initial_length_m, e.final_length_m):
+        S = np.array(
+            system_matrices(n)(l, 0.0, 0.0, float(top_of_car_tension(system, l, 0.0)), p)[5]
+        )
+        S = 0.5 * (S + S.T)
+        out.append(
+            np.block([[S, np.zeros((n, n))], [np.zeros((n, n)), e.linear_density_kg_m * np.eye(n)]])
+        )
+    return out[0], out[1]
+
+
+def _inverse_root(W: np.ndarray) -> np.ndarray:
+    values, vectors = np.linalg.eigh(W)
+    return vectors @ np.diag(values**-0.5) @ vectors.T
+
+
+def _amplification_function(system: System, n: int, interval: ca.Function, N: int) -> ca.Function:
+    """``amplification(U, T) -> (mean, A)``: A = Yᵀ WT Y with Y = Φ W0^(-1/2) the final
+    cable states of the 2n W0-orthonormal initial states; E(T)/E(0) ranges over the
+    eigenvalues of A, its mean is trace(A)/(2n) and its worst case λ_max(A)."""
+    W0, WT = _energy_weights(system, n)
+    Z = _inverse_root(W0)  # columns: initial cable states of unit energy (½ zᵀ W0 z = ½)
+    U, T = ca.MX.sym("U", N), ca.MX.sym("T")
+    x0 = ca.MX.sym("x0", 3 + 2 * n)
+    final = interval.mapaccum("trajectory", N)(x0, U.T, ca.repmat(T / N, 1, N))[:, -1]
+    run = ca.Function("run", [x0, U, T], [final])
+    X0 = np.vstack([np.zeros((3, 2 * n)), Z])
+    Y = run.map(2 * n)(X0, ca.repmat(U, 1, 2 * n), ca.repmat(T, 1, 2 * n))[3:, :]
+    A = ca.mtimes([Y.T, ca.DM(WT), Y])
+    return ca.Function(
+        "amplification", [U, T], [ca.trace(A) / (2 * n), A], ["U", "T"], ["mean", "A"]
     )
 
 

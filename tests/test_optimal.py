@@ -90,3 +90,21 @@ def test_bad_inputs(case):
         optimize_profile(case.prototype, objective="fast")
     with pytest.raises(ProfileError, match="energy_max_J"):
         optimize_profile(case.prototype, objective="min-time")
+
+
+def test_robust_objective_and_amplification(case):
+    # The sum of E(T) over W0-orthonormal initial states is the trace of the amplification
+    # matrix; its eigenvalues are the ratios E(T)/E(0), so mean ≤ worst, both positive.
+    small = {"modes": 3, "intervals": 40}
+    plain = optimize_profile(case.prototype, robust_metrics=True, **small)
+    robust = optimize_profile(case.prototype, objective="robust", **small)
+    for r in (plain, robust):
+        for entry in r.info["amplification"].values():
+            assert 0 < entry["mean"] <= entry["worst"]
+    # the robust optimum has the lower mean amplification of the two optima
+    assert robust.info["amplification"]["optimal"]["mean"] <= plain.info["amplification"][
+        "optimal"
+    ]["mean"] * (1 + 1e-9)
+    assert robust.info["amplification"]["optimal"]["mean"] <= robust.info["amplification"][
+        "warm_start"
+    ]["mean"] * (1 + 1e-9)

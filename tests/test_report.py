@@ -23,6 +23,7 @@ SMALL = ReportSettings(
     optimal_modes=4,
     optimal_intervals=40,
     front_durations_s=(38.0, 41.0),
+    robust_modes=3,
 )
 SECTIONS = [
     "design",
