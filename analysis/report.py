@@ -53,7 +53,7 @@ class ReportSettings:
     front_jerks_m_s3: tuple[float, ...] = (0.4, 0.6, 0.84375, 1.2, 1.5, 2.5)
     export_modes: int = 30
     optimal_modes: int = 30
-    optimal_intervals: int = 40
+    optimal_intervals: int = 80  # its gain survives the CVODES check at n = 60-100 (benchmarks)
     robust_modes: int = 10
     front_durations_s: tuple[float, ...] = (38.0, 39.0, 40.0, 42.0)
     extra_profiles: dict[str, PiecewiseProfile] = field(default_factory=dict)
