@@ -7,9 +7,6 @@ from __future__ import annotations
 import html
 import json
 import math
-import os
-import shutil
-import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -35,8 +32,8 @@ from planning.quintic import PAPER_BETA, quintic_for
 from planning.ruckig_trajectory import plan_ruckig
 from planning.scaled import scale_profile, table6_similarity
 from planning.servo import pvt_table, servo_table, write_servo_table
-from symbolic.errors import ParameterError
 from symbolic.export import write_export
+from symbolic.files import write_folder_atomic
 from symbolic.parameters import Case
 
 __all__ = ["ReportSettings", "build_report"]
@@ -150,28 +147,18 @@ def build_report(
 ) -> Path:
     """Compute everything and write the report folder, whole or not at all."""
     settings = settings or ReportSettings()
-    directory = Path(directory)
-    if directory.exists() and not force:
-        raise ParameterError(
-            "output", str(directory), "exists already", "use --force to replace it"
-        )
-    parent = directory.parent if str(directory.parent) else Path(".")
-    if not parent.is_dir():
-        raise ParameterError("output", str(directory), "is in a folder that does not exist")
     started = time.perf_counter()
-    tmp = Path(tempfile.mkdtemp(dir=parent, prefix=f".{directory.name}."))
-    try:
+
+    def build(tmp: Path) -> dict[str, Any]:
         summary = _compute_and_write(case, tmp, settings, progress)
         summary["run_time_s"] = time.perf_counter() - started
         (tmp / "summary.json").write_text(
             json.dumps(summary, indent=1, default=_json_default), encoding="utf-8"
         )
-        if directory.exists():
-            shutil.rmtree(directory)
-        os.replace(tmp, directory)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+        return summary
+
+    summary = write_folder_atomic(directory, build, force=force)
+    directory = Path(directory)
     progress(f"wrote {directory}/index.html in {summary['run_time_s']:.0f} s")
     return directory
 

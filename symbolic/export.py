@@ -19,13 +19,12 @@ from __future__ import annotations
 
 import dataclasses
 import os
-import shutil
-import tempfile
 from pathlib import Path
 
 import casadi as ca
 
 from symbolic.errors import ParameterError
+from symbolic.files import write_folder_atomic
 from symbolic.galerkin import energy_function as _energy
 from symbolic.galerkin import modal_ode
 from symbolic.parameters import System
@@ -99,18 +98,10 @@ def write_export(system: System, modes: int, directory: str | Path, *, force: bo
     """Write ``hoistcable_<target>_n<N>.c/.h``, one ``.casadi`` file a function and a
     README into ``directory``, whole or not at all (built in a temporary folder, then
     renamed); an existing folder needs ``force``."""
-    directory = Path(directory)
-    if directory.exists() and not force:
-        raise ParameterError(
-            "output", str(directory), "exists already", "use --force to replace it"
-        )
-    parent = directory.parent if str(directory.parent) else Path(".")
-    if not parent.is_dir():
-        raise ParameterError("output", str(directory), "is in a folder that does not exist")
     functions = export_functions(system, modes)
     name = f"hoistcable_{system.name}_n{modes}"
-    tmp = Path(tempfile.mkdtemp(dir=parent, prefix=f".{directory.name}."))
-    try:
+
+    def build(tmp: Path) -> None:
         generator = ca.CodeGenerator(f"{name}.c", {"with_header": True})
         for f in functions.values():
             generator.add(f)
@@ -123,9 +114,8 @@ def write_export(system: System, modes: int, directory: str | Path, *, force: bo
         lines = [
             f"{name}: the {system.name} cable model with n = {modes} trial functions (CasADi {ca.__version__})",
             "",
-            "State x = (q_1..q_n, q̇_1..q̇_n). Build: gcc -O2 -fPIC -shared "
-            + f"{name}.c -o {name}.so",
-            "Load in Python: casadi.external('ode', './" + f"{name}.so')",
+            f"State x = (q_1..q_n, q̇_1..q̇_n). Build: gcc -O2 -fPIC -shared {name}.c -o {name}.so",
+            f"Load in Python: casadi.external('ode', './{name}.so')",
             f"Parameters of this system: theta = ({theta})",
             "",
         ]
@@ -134,10 +124,6 @@ def write_export(system: System, modes: int, directory: str | Path, *, force: bo
             for f in functions.values()
         ]
         (tmp / "README.txt").write_text("\n".join(lines) + "\n", encoding="utf-8")
-        if directory.exists():
-            shutil.rmtree(directory)
-        os.replace(tmp, directory)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    return directory
+
+    write_folder_atomic(directory, build, force=force)
+    return Path(directory)

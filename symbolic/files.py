@@ -3,12 +3,17 @@
 from __future__ import annotations
 
 import os
+import shutil
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
+from typing import TypeVar
 
 from symbolic.errors import ParameterError
 
-__all__ = ["check_writable", "write_bytes_atomic", "write_text_atomic"]
+__all__ = ["check_writable", "write_bytes_atomic", "write_folder_atomic", "write_text_atomic"]
+
+T = TypeVar("T")
 
 
 def check_writable(path: str | Path, *, force: bool = False) -> Path:
@@ -39,3 +44,22 @@ def write_bytes_atomic(path: str | Path, data: bytes, *, force: bool = False) ->
 def write_text_atomic(path: str | Path, text: str, *, force: bool = False) -> Path:
     """Write ``text`` (UTF-8) whole or not at all; see :func:`write_bytes_atomic`."""
     return write_bytes_atomic(path, text.encode("utf-8"), force=force)
+
+
+def write_folder_atomic(
+    directory: str | Path, build: Callable[[Path], T], *, force: bool = False
+) -> T:
+    """Call ``build(tmp)`` to fill a temporary folder beside ``directory``, then rename it
+    to ``directory``: the folder is written whole or not at all, and an existing one is
+    replaced only with ``force``. Returns what ``build`` returns."""
+    directory = check_writable(directory, force=force)
+    tmp = Path(tempfile.mkdtemp(dir=directory.parent, prefix=f".{directory.name}."))
+    try:
+        result = build(tmp)
+        if directory.exists():
+            shutil.rmtree(directory)
+        os.replace(tmp, directory)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return result
