@@ -334,7 +334,7 @@ def _cmd_tradeoff(args: argparse.Namespace) -> int:
     case = load_case(args.config)
     if args.plot:
         check_writable(args.plot, force=args.force)
-    durations = [float(x) for x in args.durations.split(",")]
+    durations = [float(x) for x in args.durations.split(",")] if args.durations else None
     points = tradeoff(
         case.target(args.target),
         durations_s=durations,

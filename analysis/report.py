@@ -52,7 +52,7 @@ class ReportSettings:
     optimal_modes: int = 30
     optimal_intervals: int = 80  # its gain survives the CVODES check at n = 60-100 (benchmarks)
     robust_modes: int = 10
-    front_durations_s: tuple[float, ...] = (38.0, 39.0, 40.0, 42.0)
+    front_durations_s: tuple[float, ...] | None = None  # ruckig's minimum to 1.1 x quintic
     extra_profiles: dict[str, PiecewiseProfile] = field(default_factory=dict)
 
 

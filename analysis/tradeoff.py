@@ -7,6 +7,8 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import Any
 
+import numpy as np
+
 from planning.optimal import OptimizationError, optimize_profile
 from planning.profile import PiecewiseProfile
 from planning.quintic import quintic_for
@@ -33,7 +35,7 @@ def _energy_at_arrival(system: System, profile: PiecewiseProfile, modes: int) ->
 def tradeoff(
     system: System,
     *,
-    durations_s: Sequence[float] = (38.0, 39.0, 40.0, 42.0),
+    durations_s: Sequence[float] | None = None,
     betas: Sequence[float] = (0.05, 0.1, 1 / 6, 0.25, 0.35, 0.5),
     jerks_m_s3: Sequence[float] = (0.4, 0.6, 0.84375, 1.2, 1.5, 2.5),
     check_modes: int = 30,
@@ -42,9 +44,21 @@ def tradeoff(
     progress: Callable[[str], None] = lambda s: None,
 ) -> list[dict[str, Any]]:
     """Points (kind, parameter, flight time, residual energy) of the three fronts. The
-    optimal profiles keep the quintic's limits (its peak jerk); a flight time the grid of
-    jerk steps cannot make is reported as infeasible, not dropped silently."""
+    optimal profiles keep the quintic's limits (its peak jerk); ``durations_s`` defaults
+    to a sweep from ruckig's minimum flight time at those limits up to 1.1 times the
+    quintic's, with the quintic's own flight time among them. A flight time the grid of jerk steps cannot make is reported as
+    infeasible, not dropped silently."""
     e = system.elevator
+    if durations_s is None:
+        quintic = quintic_for(e)
+        fastest = plan_ruckig(
+            e.travel_m, e.max_velocity_m_s, e.max_acceleration_m_s2, quintic.peak_jerk_m_s3
+        ).duration_s
+        durations_s = [
+            float(x) for x in np.round(np.linspace(fastest, 1.1 * quintic.duration_s, 5), 2)
+        ]
+        durations_s[0] = float(np.ceil(fastest * 100) / 100)
+        durations_s = sorted({*durations_s, quintic.duration_s})  # and the quintic's own T
     points: list[dict[str, Any]] = []
 
     def add(kind: str, parameter: float, profile: PiecewiseProfile | None, note: str = "") -> None:
