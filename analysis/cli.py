@@ -352,8 +352,9 @@ def _cmd_tradeoff(args: argparse.Namespace) -> int:
     else:
         print(f"{'kind':8} {'parameter':>10} {'T [s]':>8} {'E(T) [J]':>10}")
         for p in points:
+            energy = "-" if p["residual_energy_J"] is None else f"{p['residual_energy_J']:.5g}"
             print(
-                f"{p['kind']:8} {p['parameter']:>10.4g} {p['flight_time_s']:>8.3f} {p['residual_energy_J']:>10.5g} {p['note'][:60]}"
+                f"{p['kind']:8} {p['parameter']:>10.4g} {p['flight_time_s']:>8.3f} {energy:>10} {p['note'][:60]}"
             )
     return 0
 

@@ -99,6 +99,8 @@ def _prototype_profiles(case: Case, settings: ReportSettings) -> dict[str, Piece
 
 
 def _fmt(value: Any, digits: int = 4) -> str:
+    if value is None:
+        return "–"
     if isinstance(value, float):
         if math.isinf(value):
             return "inf"
@@ -152,15 +154,25 @@ def build_report(
     def build(tmp: Path) -> dict[str, Any]:
         summary = _compute_and_write(case, tmp, settings, progress)
         summary["run_time_s"] = time.perf_counter() - started
-        (tmp / "summary.json").write_text(
-            json.dumps(summary, indent=1, default=_json_default), encoding="utf-8"
-        )
+        text = json.dumps(_finite(summary), indent=1, default=_json_default, allow_nan=False)
+        (tmp / "summary.json").write_text(text, encoding="utf-8")
         return summary
 
     summary = write_folder_atomic(directory, build, force=force)
     directory = Path(directory)
     progress(f"wrote {directory}/index.html in {summary['run_time_s']:.0f} s")
     return directory
+
+
+def _finite(value: Any) -> Any:
+    """The same data with inf and nan as null, so that summary.json is valid JSON."""
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_finite(v) for v in value]
+    if isinstance(value, float | np.floating) and not math.isfinite(value):
+        return None
+    return value
 
 
 def _json_default(value: Any) -> Any:
@@ -417,7 +429,7 @@ def _compute_and_write(
             r["unit"],
             r["paper"],
             r["value"],
-            f"{r['rel_diff']:+.2%}" if math.isfinite(r["rel_diff"]) else "",
+            "" if r["rel_diff"] is None else f"{r['rel_diff']:+.2%}",
             r["note"],
         ]
         for r in repro

@@ -77,13 +77,14 @@ class RowResult:
     note: str
 
     def as_dict(self) -> dict[str, object]:
+        """Plain data; a relative difference to a printed zero is null (JSON has no inf)."""
         return {
             "source": self.source,
             "quantity": self.quantity,
             "unit": self.unit,
             "paper": self.paper,
             "value": self.value,
-            "rel_diff": self.rel_diff,
+            "rel_diff": self.rel_diff if math.isfinite(self.rel_diff) else None,
             "within_precision": self.within_precision,
             "note": self.note,
         }

@@ -77,7 +77,8 @@ def tradeoff(
                 "note": note,
             }
         )
-        progress(f"front: {kind} {parameter:.4g}: T = {T:.3f} s, E(T) = {energy:.4g} J {note}")
+        shown = "-" if energy is None else f"{energy:.4g}"
+        progress(f"front: {kind} {parameter:.4g}: T = {T:.3f} s, E(T) = {shown} J {note}")
 
     for beta in betas:
         add("quintic", beta, quintic_for(e, beta))

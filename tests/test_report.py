@@ -77,7 +77,15 @@ def report(case, tmp_path_factory):
     build_report(case, folder, settings=SMALL)
     page = Page()
     page.feed((folder / "index.html").read_text())
-    return folder, page, json.loads((folder / "summary.json").read_text())
+
+    def no_constants(name: str):  # noqa: ANN202 - NaN and Infinity are not JSON
+        raise AssertionError(f"summary.json holds {name}")
+
+    return (
+        folder,
+        page,
+        json.loads((folder / "summary.json").read_text(), parse_constant=no_constants),
+    )
 
 
 def test_every_section_is_present(report):
