@@ -78,7 +78,7 @@ def report(case, tmp_path_factory):
     page = Page()
     page.feed((folder / "index.html").read_text())
 
-    def no_constants(name: str):  # noqa: ANN202 - NaN and Infinity are not JSON
+    def no_constants(name: str):
         raise AssertionError(f"summary.json holds {name}")
 
     return (
