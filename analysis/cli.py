@@ -299,6 +299,7 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
         modes=args.modes,
         intervals=args.intervals,
         energy_max_J=args.energy_max,
+        continuous_jerk=args.continuous_jerk,
         print_level=0 if args.json else 5,
     )
     check = verify_optimal(result, system, modes=args.check_modes)
@@ -320,7 +321,7 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
         print(
             f"{result.status} in {result.iterations} iterations, {result.solve_time_s:.1f} s (+ {result.build_time_s:.1f} s to build)\n"
             f"flight time {result.profile.duration_s:.4g} s; residual energy in the NLP's model "
-            f"{result.residual_energy_nlp_J:.5g} J against {result.quintic_residual_energy_nlp_J:.5g} J for the quintic "
+            f"{result.residual_energy_nlp_J:.5g} J against {result.quintic_residual_energy_nlp_J:.5g} J for its warm start, the quintic on the NLP grid "
             f"(gain {summary['gain_nlp_percent']:.2f} %)\n"
             f"re-simulated with CVODES at n = {check['check_modes']}: {check['residual_energy_J']:.5g} J against "
             f"{check['quintic_residual_energy_J']:.5g} J (gain {check['gain_percent']:.2f} %); limits held: {check['within_limits']}"
@@ -530,6 +531,11 @@ def _parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--check-modes", type=int, default=60, help="modes of the CVODES re-simulation (default 60)"
+    )
+    p.add_argument(
+        "--continuous-jerk",
+        action="store_true",
+        help="piecewise-constant snap, |snap| <= the quintic's: a continuous jerk",
     )
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("-o", "--output", metavar="FILE.json", help="save the optimal profile")

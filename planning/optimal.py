@@ -51,7 +51,10 @@ class OptimizationError(ProfileError):
 @dataclass(frozen=True)
 class OptimalResult:
     """The optimal profile with IPOPT's account of the solve and the energies in the NLP's
-    own model (``*_nlp_J``: the n-mode, RK4 model the optimiser saw)."""
+    own model (``*_nlp_J``: the n-mode, RK4 model the optimiser saw).
+    ``quintic_residual_energy_nlp_J`` is that of the warm start, the quintic brought onto
+    the NLP's grid (exact at the quintic's own T with jerk control; approximate otherwise);
+    :func:`verify_optimal` compares with the quintic itself."""
 
     profile: PiecewiseProfile
     objective: str
@@ -88,53 +91,70 @@ def _substeps(system: System, modes: int, h_max: float) -> int:
     return max(1, math.ceil(h_max * 2 * math.pi * f_max / 2.5))
 
 
-def _interval_function(system: System, n: int, substeps: int) -> ca.Function:
-    """x_next = interval(x, u, h): RK4 over one interval of length h at jerk u."""
+def _interval_function(system: System, n: int, substeps: int, order: int = 3) -> ca.Function:
+    """x_next = interval(x, u, h): RK4 over one interval of length h. The car's states are
+    (p, v, a) driven by the jerk u (order 3) or (p, v, a, j) driven by the snap u (order
+    4); RK4 integrates them exactly (their right-hand sides are polynomials of degree at
+    most 3 in t)."""
     e = system.elevator
     p = ca.DM([e.linear_density_kg_m, e.bending_stiffness_N_m2, e.gravity_m_s2, e.gravity_sign])
     ode = modal_ode(n)  # MX: the dense products stay loops in the generated C
-    X, u, hs = ca.MX.sym("X", 3 + 2 * n), ca.MX.sym("u"), ca.MX.sym("hs")
+    X, u, hs = ca.MX.sym("X", order + 2 * n), ca.MX.sym("u"), ca.MX.sym("hs")
 
     def f(X):
         pos, vel, acc = X[0], X[1], X[2]
         l = e.initial_length_m - pos
-        return ca.vertcat(
-            vel, acc, u, ode(X[3:], l, -vel, -acc, top_of_car_tension(system, l, -acc), p)
-        )
+        cable = ode(X[order:], l, -vel, -acc, top_of_car_tension(system, l, -acc), p)
+        return ca.vertcat(*(X[k] for k in range(1, order)), u, cable)
 
     k1 = f(X)
     k2 = f(X + hs / 2 * k1)
     k3 = f(X + hs / 2 * k2)
     k4 = f(X + hs * k3)
     step = ca.Function("rk4", [X, u, hs], [X + hs / 6 * (k1 + 2 * k2 + 2 * k3 + k4)])
-    Xm, um, hm = ca.MX.sym("X", 3 + 2 * n), ca.MX.sym("u"), ca.MX.sym("h")
+    Xm, um, hm = ca.MX.sym("X", order + 2 * n), ca.MX.sym("u"), ca.MX.sym("h")
     out = step.mapaccum("substeps", substeps)(
         Xm, ca.repmat(um, 1, substeps), ca.repmat(hm / substeps, 1, substeps)
     )
-    name = f"interval_{system.name}_n{n}_m{substeps}"
+    name = f"interval_{system.name}_n{n}_m{substeps}_o{order}"
     interval = ca.Function(name, [Xm, um, hm], [out[:, -1]], ["x", "u", "h"], ["x_next"])
     return compiled(interval, expand=False, derivatives=("reverse",))
 
 
-def _car_nodes(U: ca.MX, h: Any, N: int) -> tuple[list, list, list]:
-    """p, v, a at the N + 1 nodes for jerk U (exact integration), starting at rest."""
-    p, v, a = [ca.MX(0)], [ca.MX(0)], [ca.MX(0)]
+def _taylor(state: list, u: Any, tau: Any) -> list:
+    """The car's states after τ from ``state`` (p, v, a[, j]) under the constant top
+    derivative u: each is a Taylor polynomial, exact."""
+    order = len(state)
+    out = []
+    for i in range(order):
+        value = 0
+        for m in range(i, order):
+            value = value + state[m] * tau ** (m - i) / math.factorial(m - i)
+        out.append(value + u * tau ** (order - i) / math.factorial(order - i))
+    return out
+
+
+def _car_nodes(U: ca.MX, h: Any, N: int, order: int = 3) -> list[list]:
+    """The car's states at the N + 1 nodes (a list a node), starting at rest."""
+    nodes = [[ca.MX(0)] * order]
     for k in range(N):
-        u = U[k]
-        p.append(p[k] + v[k] * h + a[k] * h**2 / 2 + u * h**3 / 6)
-        v.append(v[k] + a[k] * h + u * h**2 / 2)
-        a.append(a[k] + u * h)
-    return p, v, a
+        nodes.append(_taylor(nodes[k], U[k], h))
+    return nodes
 
 
-def _warm_start(system: System, N: int, T: float, beta: float = 1 / 6) -> np.ndarray:
-    """Piecewise-constant jerk whose acceleration at the nodes is the quintic's, stretched
-    to the flight time T."""
+def _warm_start(
+    system: System, N: int, T: float, beta: float = 1 / 6, order: int = 3
+) -> np.ndarray:
+    """Piecewise-constant jerk (order 3) or snap (order 4) whose acceleration or jerk at
+    the nodes is the quintic's, stretched to the flight time T."""
     e = system.elevator
     q = quintic_for(e, beta)
     t = np.linspace(0, q.duration_s, N + 1)
     scale = q.duration_s / T
-    return np.diff(q.acceleration(t)) / (T / N) * scale**2
+    below = q.acceleration(t) if order == 3 else q.jerk(t)
+    # p(t/k) for k = T/T_q: its top derivative scales as k^-order, and the difference
+    # over the new step h = T/N already carries one factor k^-1
+    return np.diff(below) / (T / N) * scale ** (order - 1)
 
 
 def optimize_profile(
@@ -145,6 +165,8 @@ def optimize_profile(
     modes: int = 10,
     intervals: int = 40,
     max_jerk_m_s3: float | None = None,
+    continuous_jerk: bool = False,
+    max_snap_m_s4: float | None = None,
     energy_max_J: float | None = None,
     comfort_weight: float = 0.0,
     max_iter: int = 300,
@@ -160,7 +182,9 @@ def optimize_profile(
                       the cable (see :func:`_energy_weights`), for T.
 
     under |v| ≤ v_max, |a| ≤ a_max (the system's) and |j| ≤ ``max_jerk_m_s3`` (default:
-    the quintic's peak jerk, so the quintic is feasible). ``comfort_weight`` adds
+    the quintic's peak jerk, so the quintic is feasible). With ``continuous_jerk`` the
+    control is a piecewise-constant snap, |snap| ≤ ``max_snap_m_s4`` (default the
+    quintic's, 6 a_max/t1²): the jerk is then continuous, the quintic's class. ``comfort_weight`` adds
     w ∫ j² dt to any objective. T defaults to the quintic's flight time. Warm start: the
     quintic. A solve that IPOPT does not report as successful raises OptimizationError.
     """
@@ -183,16 +207,26 @@ def optimize_profile(
             raise ProfileError("energy_max_J is needed for objective 'min-time'")
         energy_max_J = check_positive("energy_max_J", energy_max_J, "J")
     N, n = intervals, modes
+    order = 4 if continuous_jerk else 3
+    u_max = j_max
+    if continuous_jerk:
+        t1 = quintic.breakpoints_s[1]
+        default_snap = 6 * quintic.peak_acceleration_m_s2 / t1**2  # max |p^(4)| of Eq. (48)
+        u_max = (
+            default_snap
+            if max_snap_m_s4 is None
+            else check_positive("max_snap_m_s4", max_snap_m_s4, "m/s^4")
+        )
     T_max = 1.5 * T_ref if objective == "min-time" else T_ref
     M = _substeps(system, n, T_max / N)
     started = time.perf_counter()
-    interval = _interval_function(system, n, M)
+    interval = _interval_function(system, n, M, order)
     U = ca.MX.sym("U", N)
     T = ca.MX.sym("T") if objective == "min-time" else ca.MX(T_ref)
     h = T / N
     x0 = np.concatenate(
         [
-            [0.0, 0.0, 0.0],
+            [0.0] * order,
             _initial_state(
                 n,
                 e.initial_length_m,
@@ -206,11 +240,12 @@ def optimize_profile(
     p = ca.DM([e.linear_density_kg_m, e.bending_stiffness_N_m2, e.gravity_m_s2, e.gravity_sign])
     energy = energy_function(n)
     T_end = float(top_of_car_tension(system, e.final_length_m, 0.0))
-    final = energy(trajectory[3:, -1], e.final_length_m, 0, 0, T_end, p)
-    pos, vel, acc = _car_nodes(U, h, N)
+    final = energy(trajectory[order:, -1], e.final_length_m, 0, 0, T_end, p)
+    nodes = _car_nodes(U, h, N, order)
+    pos, vel, acc = ([node[i] for node in nodes] for i in range(3))
     amplification = None
     if objective == "robust" or robust_metrics:
-        amplification = _amplification_function(system, n, interval, N)
+        amplification = _amplification_function(system, n, interval, N, order)
     if objective == "robust":
         cost = amplification(U, T)[0]
     elif objective == "integral":
@@ -218,7 +253,7 @@ def optimize_profile(
         ls = e.initial_length_m - ca.horzcat(*pos)
         vs, accs = -ca.horzcat(*vel), -ca.horzcat(*acc)
         T0as = top_of_car_tension(system, ls, accs)
-        Ek = energy.map(N + 1)(states[3:, :], ls, vs, accs, T0as, ca.repmat(p, 1, N + 1))
+        Ek = energy.map(N + 1)(states[order:, :], ls, vs, accs, T0as, ca.repmat(p, 1, N + 1))
         cost = h * (ca.sum2(Ek) - 0.5 * (Ek[0] + Ek[-1]))
     elif objective == "min-time":
         cost = T
@@ -226,29 +261,37 @@ def optimize_profile(
         cost = final
     if comfort_weight:
         cost = cost + comfort_weight * h * ca.sumsqr(U)
-    g, lbg, ubg = [pos[-1] - e.travel_m, vel[-1], acc[-1]], [0.0] * 3, [0.0] * 3
-    for k in range(1, N):
-        g += [vel[k], acc[k]]
-        lbg += [-e.max_velocity_m_s, -e.max_acceleration_m_s2]
-        ubg += [e.max_velocity_m_s, e.max_acceleration_m_s2]
-    # v is quadratic with |v''| = |u| ≤ j_max: between samples Δ apart it rises at most
-    # j_max Δ²/8 above them, so the samples keep that margin and |v| ≤ v_max holds exactly;
-    # Δ is chosen so that the margin is at most VELOCITY_MARGIN v_max
-    spacing_max = math.sqrt(8 * VELOCITY_MARGIN * e.max_velocity_m_s / j_max)
-    samples = max(4, math.ceil(T_max / N / spacing_max))
-    inside = [i / samples for i in range(1, samples)]
-    v_sample = e.max_velocity_m_s - j_max * (T_max / N / samples) ** 2 / 8
-    for k in range(N):
-        for s in inside:
-            tau = s * h
-            g.append(vel[k] + acc[k] * tau + U[k] * tau**2 / 2)
-            lbg.append(-v_sample)
-            ubg.append(v_sample)
-    for k in range(1, N):
-        lbg[3 + 2 * (k - 1)], ubg[3 + 2 * (k - 1)] = -v_sample, v_sample
-    x, lbx, ubx = U, [-j_max] * N, [j_max] * N
-    u0 = _warm_start(system, N, T_ref)
-    start = list(np.clip(u0, -j_max, j_max))
+    g = [pos[-1] - e.travel_m, *nodes[-1][1:]]
+    lbg, ubg = [0.0] * order, [0.0] * order
+    # A function with |f''| ≤ K rises at most K Δ²/8 above its samples Δ apart, so samples
+    # that keep that margin bound it exactly between the nodes. v'' = j and a'' = snap:
+    # margins j_max Δ²/8 for v and (order 4) s_max Δ²/8 for a; Δ keeps each margin at
+    # most VELOCITY_MARGIN of its limit. With order 3, a is linear: its nodes suffice.
+    limits = [(1, e.max_velocity_m_s, j_max)]
+    if order == 4:
+        limits.append((2, e.max_acceleration_m_s2, u_max))
+        for k in range(1, N):
+            g.append(nodes[k][3])
+            lbg.append(-j_max)
+            ubg.append(j_max)
+    else:
+        for k in range(1, N):
+            g.append(acc[k])
+            lbg.append(-e.max_acceleration_m_s2)
+            ubg.append(e.max_acceleration_m_s2)
+    for index, limit, curvature in limits:
+        spacing_max = math.sqrt(8 * VELOCITY_MARGIN * limit / curvature)
+        samples = max(4, math.ceil(T_max / N / spacing_max))
+        bound = limit - curvature * (T_max / N / samples) ** 2 / 8
+        for k in range(N):
+            points = [nodes[k][index]] if k else []
+            points += [_taylor(nodes[k], U[k], i / samples * h)[index] for i in range(1, samples)]
+            g += points
+            lbg += [-bound] * len(points)
+            ubg += [bound] * len(points)
+    x, lbx, ubx = U, [-u_max] * N, [u_max] * N
+    u0 = _warm_start(system, N, T_ref, order=order)
+    start = list(np.clip(u0, -u_max, u_max))
     if objective == "min-time":
         g.append(final)
         lbg.append(0.0)
@@ -277,7 +320,7 @@ def optimize_profile(
         hint = ""
         if "Infeasible" in stats["return_status"]:
             hint = (
-                f"; with N = {N} intervals of {T_ref / N:.3g} s the jerk steps may be too coarse "
+                f"; with N = {N} intervals of {T_ref / N:.3g} s the {'jerk' if order == 3 else 'snap'} steps may be too coarse "
                 "to make the trip in time: try more intervals or a longer duration"
             )
         raise OptimizationError(
@@ -287,9 +330,10 @@ def optimize_profile(
     xs = np.asarray(solution["x"]).ravel()
     u = xs[:N]
     T_opt = float(xs[N]) if objective == "min-time" else T_ref
-    profile = _profile_from_jerk(
+    profile = _profile_from_controls(
         u,
         T_opt,
+        order,
         {
             "planner": f"IPOPT, objective {objective}",
             "modes": n,
@@ -299,17 +343,14 @@ def optimize_profile(
         },
     )
     E_opt, J = (float(v) for v in evaluate(xs))
-    quintic_start = (
-        _warm_start(system, N, T_ref)
-        if objective != "min-time"
-        else np.r_[_warm_start(system, N, T_ref), T_ref]
-    )
+    warm = _warm_start(system, N, T_ref, order=order)
+    quintic_start = warm if objective != "min-time" else np.r_[warm, T_ref]
     E_q = float(evaluate(quintic_start)[0])
     robust = {}
     if amplification is not None:
         for label, controls, duration in (
             ("optimal", u, T_opt),
-            ("warm_start", _warm_start(system, N, T_ref), T_ref),
+            ("warm_start", warm, T_ref),
         ):
             mean, A = amplification(controls, duration)
             robust[label] = {
@@ -358,32 +399,40 @@ def _inverse_root(W: np.ndarray) -> np.ndarray:
     return vectors @ np.diag(values**-0.5) @ vectors.T
 
 
-def _amplification_function(system: System, n: int, interval: ca.Function, N: int) -> ca.Function:
+def _amplification_function(
+    system: System, n: int, interval: ca.Function, N: int, order: int = 3
+) -> ca.Function:
     """``amplification(U, T) -> (mean, A)``: A = Yᵀ WT Y with Y = Φ W0^(-1/2) the final
     cable states of the 2n W0-orthonormal initial states; E(T)/E(0) ranges over the
     eigenvalues of A, its mean is trace(A)/(2n) and its worst case λ_max(A)."""
     W0, WT = _energy_weights(system, n)
     Z = _inverse_root(W0)  # columns: initial cable states of unit energy (½ zᵀ W0 z = ½)
     U, T = ca.MX.sym("U", N), ca.MX.sym("T")
-    x0 = ca.MX.sym("x0", 3 + 2 * n)
+    x0 = ca.MX.sym("x0", order + 2 * n)
     final = interval.mapaccum("trajectory", N)(x0, U.T, ca.repmat(T / N, 1, N))[:, -1]
     run = ca.Function("run", [x0, U, T], [final])
-    X0 = np.vstack([np.zeros((3, 2 * n)), Z])
-    Y = run.map(2 * n)(X0, ca.repmat(U, 1, 2 * n), ca.repmat(T, 1, 2 * n))[3:, :]
+    X0 = np.vstack([np.zeros((order, 2 * n)), Z])
+    Y = run.map(2 * n)(X0, ca.repmat(U, 1, 2 * n), ca.repmat(T, 1, 2 * n))[order:, :]
     A = ca.mtimes([Y.T, ca.DM(WT), Y])
     return ca.Function(
         "amplification", [U, T], [ca.trace(A) / (2 * n), A], ["U", "T"], ["mean", "A"]
     )
 
 
-def _profile_from_jerk(u: np.ndarray, T: float, info: dict[str, Any]) -> PiecewiseProfile:
-    """The piecewise-cubic position of a piecewise-constant jerk, starting at rest."""
+def _profile_from_controls(
+    u: np.ndarray, T: float, order: int, info: dict[str, Any]
+) -> PiecewiseProfile:
+    """The piecewise-polynomial position of a piecewise-constant jerk (order 3) or snap
+    (order 4), starting at rest: each piece is the Taylor polynomial of its start state."""
     N = u.size
     h = T / N
-    rows, p, v, a = [], 0.0, 0.0, 0.0
+    rows, state = [], [0.0] * order
     for uk in u:
-        rows.append([p, v, a / 2, uk / 6])
-        p, v, a = p + v * h + a * h * h / 2 + uk * h**3 / 6, v + a * h + uk * h * h / 2, a + uk * h
+        rows.append(
+            [state[m] / math.factorial(m) for m in range(order)] + [uk / math.factorial(order)]
+        )
+        state = [float(x) for x in _taylor(state, uk, h)]
+    info = {**info, "control": "jerk" if order == 3 else "snap"}
     return PiecewiseProfile(np.linspace(0.0, T, N + 1), np.array(rows), kind="optimal", info=info)
 
 

@@ -108,3 +108,26 @@ def test_robust_objective_and_amplification(case):
     assert robust.info["amplification"]["optimal"]["mean"] <= robust.info["amplification"][
         "warm_start"
     ]["mean"] * (1 + 1e-9)
+
+
+def test_continuous_jerk_class(case):
+    # Piecewise-constant snap: the jerk is continuous (the quintic's class), |snap| ≤ the
+    # quintic's 6 a_max / t1² = 2.53 m/s⁴, and v, a, j within their limits between nodes.
+    r = optimize_profile(
+        case.prototype, modes=4, intervals=40, duration_s=39.0, continuous_jerk=True
+    )
+    p, e = r.profile, case.prototype.elevator
+    assert r.success and p.degree == 4 and p.info["control"] == "snap"
+    assert p.largest_jerk_jump_m_s3 <= 1e-9 * p.peak_jerk_m_s3
+    snap = 24 * np.abs(p.coefficients[:, 4])
+    assert snap.max() <= 6 * 0.75 / (4 / 3) ** 2 * (1 + 1e-9)
+    assert p.peak_velocity_m_s <= e.max_velocity_m_s * (1 + 1e-8)
+    assert p.peak_acceleration_m_s2 <= e.max_acceleration_m_s2 * (1 + 1e-8)
+    assert p.peak_jerk_m_s3 <= 0.84375 * (1 + 1e-8)
+    assert p.end_position_m == pytest.approx(150.0, abs=1e-6)
+    assert r.residual_energy_nlp_J <= r.quintic_residual_energy_nlp_J
+
+
+def test_continuous_jerk_at_38_s_is_too_tight_for_a_coarse_grid(case):
+    with pytest.raises(OptimizationError, match="snap steps may be too coarse"):
+        optimize_profile(case.prototype, modes=4, intervals=40, continuous_jerk=True)
