@@ -90,7 +90,10 @@ def tradeoff(
         )
     for T in durations_s:
         try:
-            result = optimize_profile(system, duration_s=T, modes=nlp_modes, intervals=intervals)
+            # feasible solves take about 30 iterations; an infeasible T is found out sooner
+            result = optimize_profile(
+                system, duration_s=T, modes=nlp_modes, intervals=intervals, max_iter=100
+            )
             add("optimal", T, result.profile)
         except OptimizationError as error:
             add("optimal", T, None, f"infeasible: {error}")
