@@ -90,12 +90,27 @@ def numpy_rhs(system, profile, n):
     return f
 
 
+TOLERANCES = (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)
+
+
+def loosest(run, limit_s: float) -> tuple[float, float, int, float]:
+    """(rtol, seconds, steps, error) at the loosest tolerance whose energy error is within
+    TARGET_ACCURACY, scanning from loose to tight; nan where none is (or time runs out)."""
+    for rtol in TOLERANCES:
+        seconds, steps, error = run(rtol)
+        if error <= TARGET_ACCURACY:
+            return rtol, seconds, steps, error
+        if seconds > limit_s:
+            break
+    return np.nan, np.nan, 0, np.nan
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--modes", default="10,30,60")
+    parser.add_argument("--modes", default="10,30")
     parser.add_argument("--targets", default="prototype,model")
     parser.add_argument(
-        "--scipy-limit", type=float, default=300.0, help="skip SciPy methods slower than this [s]"
+        "--limit", type=float, default=120.0, help="give a solver up beyond this [s]"
     )
     args = parser.parse_args()
     case = paper_case()
@@ -104,59 +119,22 @@ def main() -> None:
         f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, casadi {ca.__version__}"
     )
     print(
-        f"{'target':10}{'n':>5}  {'method':34}{'time [s]':>10}{'steps':>9}{'energy err':>12}{'speed-up':>10}"
+        f"each solver at the loosest rtol of {TOLERANCES} that gives the energy to {TARGET_ACCURACY:g}"
     )
-    skipped: set[str] = set()
+    print(
+        f"{'target':10}{'n':>5}  {'method':26}{'rtol':>8}{'time [s]':>10}{'steps':>9}{'energy err':>12}{'speed-up':>10}"
+    )
+    from symbolic.galerkin import energy_function
+
     for target in args.targets.split(","):
         system = case.target(target)
+        e = system.elevator
         profile = named_profile(case, "quintic", target)
-        motion = car_motion(profile, system.elevator.initial_length_m)
+        motion = car_motion(profile, e.initial_length_m)
         end = s.to_model("time", 38.0) if target == "model" else 38.0
         for n in (int(x) for x in args.modes.split(",")):
             ref = simulate(system, motion, end, modes=n, rtol=1e-11)
             scale = np.max(np.abs(ref.energy_J))
-            rows = []
-            simulate(system, motion, end, modes=n)  # first run builds the functions
-            t0 = time.perf_counter()
-            ours = simulate(system, motion, end, modes=n)
-            t_ours = time.perf_counter() - t0
-            err = np.max(np.abs(ours.energy_J - ref.energy_J)) / scale
-            rows.append(("hoistcable CVODES adams, rtol 1e-8", t_ours, ours.stats["nsteps"], err))
-            if n <= 40:
-                simulate(
-                    system, motion, end, modes=n, backend="jit"
-                )  # compiles, or loads the cache
-                t0 = time.perf_counter()
-                jit = simulate(system, motion, end, modes=n, backend="jit")
-                rows.append(
-                    (
-                        "hoistcable CVODES adams, jit, rtol 1e-8",
-                        time.perf_counter() - t0,
-                        jit.stats["nsteps"],
-                        np.max(np.abs(jit.energy_J - ref.energy_J)) / scale,
-                    )
-                )
-            t0 = time.perf_counter()
-            first = simulate(system, motion, end, modes=n, rtol=1e-6)
-            rows.append(
-                (
-                    "hoistcable CVODES adams, rtol 1e-6",
-                    time.perf_counter() - t0,
-                    first.stats["nsteps"],
-                    np.max(np.abs(first.energy_J - ref.energy_J)) / scale,
-                )
-            )
-            x0 = _initial_state(
-                n,
-                system.elevator.initial_length_m,
-                0.0,
-                quartic_disturbance(system.disturbance.amplitude_m),
-                None,
-            )
-            f = numpy_rhs(system, profile, n)
-            from symbolic.galerkin import energy_function
-
-            e = system.elevator
             P = np.tile(
                 [
                     [e.linear_density_kg_m],
@@ -166,12 +144,34 @@ def main() -> None:
                 ],
                 (1, ref.time_s.size),
             )
-            for method in ("DOP853", "LSODA", "BDF"):
-                key = f"{target}-{method}"
-                if key in skipped:
-                    rows.append((f"scipy {method}", np.nan, 0, np.nan))
-                    continue
-                for rtol in (1e-8, 1e-9, 1e-10):
+            energy = energy_function(n).map(ref.time_s.size)
+
+            def ours(backend: str):
+                def run(rtol: float) -> tuple[float, int, float]:
+                    simulate(
+                        system, motion, end, modes=n, rtol=rtol, backend=backend
+                    )  # builds once
+                    t0 = time.perf_counter()
+                    r = simulate(system, motion, end, modes=n, rtol=rtol, backend=backend)
+                    return (
+                        time.perf_counter() - t0,
+                        r.stats["nsteps"],
+                        np.max(np.abs(r.energy_J - ref.energy_J)) / scale,
+                    )
+
+                return run
+
+            x0 = _initial_state(
+                n,
+                e.initial_length_m,
+                0.0,
+                quartic_disturbance(system.disturbance.amplitude_m),
+                None,
+            )
+            f = numpy_rhs(system, profile, n)
+
+            def scipy_run(method: str):
+                def run(rtol: float) -> tuple[float, int, float]:
                     t0 = time.perf_counter()
                     sol = solve_ivp(
                         f,
@@ -182,9 +182,11 @@ def main() -> None:
                         rtol=rtol,
                         atol=1e-2 * rtol * np.max(np.abs(x0[:n])),
                     )
-                    elapsed = time.perf_counter() - t0
-                    energy = np.asarray(
-                        energy_function(n).map(ref.time_s.size)(
+                    seconds = time.perf_counter() - t0
+                    if not sol.success:
+                        return seconds, sol.nfev, np.inf
+                    E = np.asarray(
+                        energy(
                             sol.y,
                             ref.length_m[None],
                             ref.length_dot_m_s[None],
@@ -193,20 +195,22 @@ def main() -> None:
                             P,
                         )
                     ).ravel()
-                    err = np.max(np.abs(energy - ref.energy_J)) / scale if sol.success else np.inf
-                    if err <= TARGET_ACCURACY or elapsed > args.scipy_limit:
-                        break
-                if elapsed > args.scipy_limit:
-                    skipped.add(key)
-                rows.append((f"scipy {method}, rtol {rtol:g}", elapsed, sol.nfev, err))
-            baseline = (
-                min(r[1] for r in rows[2:] if np.isfinite(r[1]) and r[3] <= TARGET_ACCURACY)
-                if any(np.isfinite(r[1]) and r[3] <= TARGET_ACCURACY for r in rows[2:])
-                else np.nan
-            )
-            for name, seconds, steps, err in rows:
+                    return seconds, sol.nfev, np.max(np.abs(E - ref.energy_J)) / scale
+
+                return run
+
+            rows = [("hoistcable CVODES, mx", loosest(ours("mx"), args.limit))]
+            if n <= 40:
+                rows.append(("hoistcable CVODES, jit", loosest(ours("jit"), args.limit)))
+            for method in ("DOP853", "LSODA", "BDF"):
+                rows.append((f"scipy {method}", loosest(scipy_run(method), args.limit)))
+            scipy_times = [
+                r[1][1] for r in rows if r[0].startswith("scipy") and np.isfinite(r[1][1])
+            ]
+            baseline = min(scipy_times) if scipy_times else np.nan
+            for name, (rtol, seconds, steps, err) in rows:
                 print(
-                    f"{target:10}{n:>5}  {name:34}{seconds:>10.3f}{steps:>9}{err:>12.1e}{baseline / seconds:>10.1f}",
+                    f"{target:10}{n:>5}  {name:26}{rtol:>8.0e}{seconds:>10.3f}{steps:>9}{err:>12.1e}{baseline / seconds:>10.1f}",
                     flush=True,
                 )
 
