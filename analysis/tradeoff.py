@@ -45,29 +45,24 @@ def tradeoff(
 ) -> list[dict[str, Any]]:
     """Points (kind, parameter, flight time, residual energy) of the three fronts. The
     optimal profiles keep the quintic's limits (its peak jerk); ``durations_s`` defaults
-    to a sweep from ruckig's minimum flight time at those limits up to 1.1 times the
-    quintic's, with the quintic's own flight time among them. A flight time the grid of jerk steps cannot make is reported as
-    infeasible, not dropped silently."""
+    to a sweep from 1 % above ruckig's minimum flight time at those limits up to 1.1
+    times the quintic's, with the quintic's own flight time among them. A flight time
+    IPOPT cannot solve for is reported with its status (energy None), not dropped."""
     e = system.elevator
     if durations_s is None:
         quintic = quintic_for(e)
         fastest = plan_ruckig(
             e.travel_m, e.max_velocity_m_s, e.max_acceleration_m_s2, quintic.peak_jerk_m_s3
         ).duration_s
-        durations_s = [
-            float(x) for x in np.round(np.linspace(fastest, 1.1 * quintic.duration_s, 5), 2)
-        ]
-        durations_s[0] = float(np.ceil(fastest * 100) / 100)
-        durations_s = sorted({*durations_s, quintic.duration_s})  # and the quintic's own T
+        # ruckig's minimum itself is bang-bang in jerk, which no finite grid of jerk steps
+        # meets exactly (ruckig's own front has that point): start 1 % above it
+        sweep = np.round(np.linspace(1.01 * fastest, 1.1 * quintic.duration_s, 5), 2)
+        durations_s = sorted({*(float(x) for x in sweep), quintic.duration_s})
     points: list[dict[str, Any]] = []
 
     def add(kind: str, parameter: float, profile: PiecewiseProfile | None, note: str = "") -> None:
-        energy = (
-            _energy_at_arrival(system, profile, check_modes)
-            if profile is not None
-            else float("nan")
-        )
-        T = profile.duration_s if profile is not None else parameter
+        energy = None if profile is None else _energy_at_arrival(system, profile, check_modes)
+        T = parameter if profile is None else profile.duration_s
         points.append(
             {
                 "kind": kind,
@@ -90,13 +85,13 @@ def tradeoff(
         )
     for T in durations_s:
         try:
-            # feasible solves take about 30 iterations; an infeasible T is found out sooner
+            # feasible solves take 30-100 iterations; the cap keeps a hopeless T short
             result = optimize_profile(
-                system, duration_s=T, modes=nlp_modes, intervals=intervals, max_iter=100
+                system, duration_s=T, modes=nlp_modes, intervals=intervals, max_iter=200
             )
             add("optimal", T, result.profile)
         except OptimizationError as error:
-            add("optimal", T, None, f"infeasible: {error}")
+            add("optimal", T, None, f"not solved: {error}")
     return points
 
 
@@ -111,11 +106,7 @@ def plot_tradeoff(points: list[dict[str, Any]]):
     }
     for kind, marker in (("quintic", "o-"), ("ruckig", "s-"), ("optimal", "^-")):
         pts = sorted(
-            (
-                p
-                for p in points
-                if p["kind"] == kind and p["residual_energy_J"] == p["residual_energy_J"]
-            ),
+            (p for p in points if p["kind"] == kind and p["residual_energy_J"] is not None),
             key=lambda p: p["flight_time_s"],
         )
         if pts:
