@@ -179,14 +179,17 @@ def optimize_profile(
     ``integral``      ∫ E dt over the movement (trapezoid on the nodes), for T;
     ``min-time``      the shortest T with E(T) ≤ ``energy_max_J``;
     ``robust``        the mean energy amplification E(T)/E(0) over all initial states of
-                      the cable (see :func:`_energy_weights`), for T.
+                      the cable, for T: a smooth stand-in for the worst case λ_max, which
+                      IPOPT cannot take (it is not differentiable where eigenvalues
+                      cross); the worst case is reported beside it.
 
     under |v| ≤ v_max, |a| ≤ a_max (the system's) and |j| ≤ ``max_jerk_m_s3`` (default:
     the quintic's peak jerk, so the quintic is feasible). With ``continuous_jerk`` the
     control is a piecewise-constant snap, |snap| ≤ ``max_snap_m_s4`` (default the
-    quintic's, 6 a_max/t1²): the jerk is then continuous, the quintic's class. ``comfort_weight`` adds
-    w ∫ j² dt to any objective. T defaults to the quintic's flight time. Warm start: the
-    quintic. A solve that IPOPT does not report as successful raises OptimizationError.
+    quintic's, 6 a_max/t1²): the jerk is then continuous, the quintic's class.
+    ``comfort_weight`` adds w ∫ u² dt of the control (the jerk, or the snap) to any
+    objective. T defaults to the quintic's flight time. Warm start: the quintic. A solve
+    that IPOPT does not report as successful raises OptimizationError.
     """
     if objective not in OBJECTIVES:
         raise ProfileError(f"objective = {objective!r}: must be one of {', '.join(OBJECTIVES)}")
