@@ -24,7 +24,7 @@ from planning.catalog import named_profile
 from planning.motion import car_motion
 from symbolic.config import paper_case
 from symbolic.scaling import Similarity
-from symbolic.simulation import _initial_state, quartic_disturbance, simulate
+from symbolic.simulation import initial_modal_state, quartic_disturbance, simulate
 from symbolic.tension import top_of_car_tension
 from symbolic.trial_functions import modal_integrals
 
@@ -161,7 +161,7 @@ def main() -> None:
 
                 return run
 
-            x0 = _initial_state(
+            x0 = initial_modal_state(
                 n,
                 e.initial_length_m,
                 0.0,

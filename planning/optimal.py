@@ -35,7 +35,7 @@ from symbolic.compiled import compiled
 from symbolic.frequencies import galerkin_frequencies
 from symbolic.galerkin import energy_function, modal_ode
 from symbolic.parameters import System
-from symbolic.simulation import _initial_state, quartic_disturbance
+from symbolic.simulation import initial_modal_state, quartic_disturbance
 from symbolic.tension import top_of_car_tension
 
 __all__ = ["OBJECTIVES", "OptimalResult", "OptimizationError", "optimize_profile", "verify_optimal"]
@@ -230,7 +230,7 @@ def optimize_profile(
     x0 = np.concatenate(
         [
             [0.0] * order,
-            _initial_state(
+            initial_modal_state(
                 n,
                 e.initial_length_m,
                 0.0,

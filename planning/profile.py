@@ -265,7 +265,6 @@ class PiecewiseProfile:
             left.append(float(_horner(c[i], np.array([h]))[0]))
         right.append(rest[1])
         jumps = np.abs(np.array(right) - np.array(left))
-        # merge zero-length regions: compare the states on both sides of each instant
         return jumps
 
     @cached_property

@@ -22,7 +22,13 @@ from symbolic.parameters import System
 from symbolic.tension import top_of_car_tension
 from symbolic.trial_functions import clamped_beam_modes, modal_integrals, quadrature_order
 
-__all__ = ["SimulationError", "SimulationResult", "quartic_disturbance", "simulate"]
+__all__ = [
+    "SimulationError",
+    "SimulationResult",
+    "initial_modal_state",
+    "quartic_disturbance",
+    "simulate",
+]
 
 Shape = Callable[[np.ndarray], np.ndarray]
 
@@ -66,7 +72,7 @@ class SimulationResult:
         return (self.q @ psi.T) / np.sqrt(self.length_m)[:, None]
 
 
-def _initial_state(
+def initial_modal_state(
     n: int, l0: float, v0: float, displacement: Shape, velocity: Shape | None
 ) -> np.ndarray:
     """q(0) and q̇(0) of Eqs. (59)-(60) (with the prime of the ERRATA in Eq. 60)."""
@@ -137,7 +143,7 @@ def simulate(
             f"cable length must stay above the particle offset {system.disturbance.particle_offset_m} m",
         )
     shape = initial_displacement or quartic_disturbance(system.disturbance.amplitude_m)
-    x0 = _initial_state(n, float(l_grid[0]), -float(ld_grid[0]), shape, initial_velocity)
+    x0 = initial_modal_state(n, float(l_grid[0]), -float(ld_grid[0]), shape, initial_velocity)
     scale = float(np.max(np.abs(x0[:n]))) or 1.0
     atol = 1e-2 * rtol * scale if atol is None else atol
 
