@@ -39,7 +39,6 @@ _RULES = {
     "nonnegative": (lambda x: x >= 0, "must be a finite number >= 0"),
     "sign": (lambda x: x in (1, -1), "must be +1 or -1"),
     "angle": (lambda x: 0 < x <= 2 * math.pi, "must be in (0, 2π] rad"),
-    "gear": (lambda x: x > 0, "must be a finite number > 0"),
     "count": (lambda x: x >= 1 and float(x).is_integer(), "must be a whole number >= 1"),
 }
 
@@ -127,7 +126,7 @@ class Drive(_Checked):
     × π × pulley diameter."""
 
     pulley_diameter_m: float = _param("m")
-    gear_ratio: float = _param("", "gear", default=1.0, doc="motor turns per pulley turn")
+    gear_ratio: float = _param("", default=1.0, doc="motor turns per pulley turn")
     motor_speed_limit_rpm: float = _param("rpm")
     motor_working_speed_rpm: float = _param("rpm")
     counts_per_revolution: int = _param("", "count", default=2**20, doc="encoder counts")
