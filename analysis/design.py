@@ -8,7 +8,7 @@ from typing import Any
 
 from symbolic.parameters import Case, Elevator
 from symbolic.pigroups import characteristic_pi_groups, compare_pi_groups
-from symbolic.scaling import Similarity, fully_scaled_design, practical_design
+from symbolic.scaling import Similarity, fully_scaled_model, practical_model
 
 __all__ = ["design_summary", "format_design"]
 
@@ -16,23 +16,10 @@ __all__ = ["design_summary", "format_design"]
 def design_summary(case: Case, *, rtol: float = 0.01) -> dict[str, Any]:
     """Everything ``hoistcable design`` shows, as plain data (JSON-ready)."""
     proto, model = case.prototype, case.model
-    m = model.elevator
-    fully = fully_scaled_design(
-        proto,
-        linear_density_kg_m=m.linear_density_kg_m,
-        bending_stiffness_N_m2=m.bending_stiffness_N_m2,
-    )
+    fully = fully_scaled_model(case)
     drive = model.drive
     drive_speed = drive.car_speed_m_s(drive.motor_working_speed_rpm) if drive else None
-    practical = practical_design(
-        proto,
-        linear_density_kg_m=m.linear_density_kg_m,
-        bending_stiffness_N_m2=m.bending_stiffness_N_m2,
-        initial_length_m=m.initial_length_m,
-        max_velocity_m_s=m.max_velocity_m_s,
-        car_mass_kg=m.car_mass_kg,
-        gravity_sign=m.gravity_sign,
-    )
+    practical = practical_model(case)
     comparison = compare_pi_groups(proto, model, rtol=rtol)
     similarity = Similarity.between(proto, model)
 

@@ -19,30 +19,8 @@ from planning.quintic import quintic_for
 from planning.scaled import TABLE6_EFFECTIVE_PULLEY_DIAMETER_M, model_profile, table6_similarity
 from symbolic.parameters import Band, Case, Drive, Elevator
 from symbolic.pigroups import pi7, pi8, pi9
-from symbolic.scaling import fully_scaled_design, practical_design
+from symbolic.scaling import fully_scaled_model, practical_model
 from symbolic.tension import BandLoopTensions
-
-
-def _fully_scaled(case: Case) -> Elevator:
-    m = case.model.elevator
-    return fully_scaled_design(
-        case.prototype,
-        linear_density_kg_m=m.linear_density_kg_m,
-        bending_stiffness_N_m2=m.bending_stiffness_N_m2,
-    )
-
-
-def _practical(case: Case, max_velocity_m_s: float | None = None) -> Elevator:
-    m = case.model.elevator
-    return practical_design(
-        case.prototype,
-        linear_density_kg_m=m.linear_density_kg_m,
-        bending_stiffness_N_m2=m.bending_stiffness_N_m2,
-        initial_length_m=m.initial_length_m,
-        max_velocity_m_s=m.max_velocity_m_s if max_velocity_m_s is None else max_velocity_m_s,
-        car_mass_kg=m.car_mass_kg,
-        gravity_sign=m.gravity_sign,
-    )
 
 
 def _drive(case: Case) -> Drive:
@@ -110,7 +88,7 @@ def _car_weight_note(case: Case) -> str:
 
 def _practical_tension_note(case: Case) -> str:
     speed = _drive(case).car_speed_m_s(_drive(case).motor_working_speed_rpm)
-    tension = _practical(case, speed).nominal_tension_N
+    tension = practical_model(case, max_velocity_m_s=speed).nominal_tension_N
     return (
         "Eq. (14) with the denominator v_maxp^2 (ERRATA). With the 65 mm pulley's "
         f"{speed:.3f} m/s instead, T0m would be {tension:.1f} N."
@@ -164,21 +142,21 @@ def secs_2_to_4() -> Iterator[Row]:
         "fully scaled T0m",
         "N",
         "175",
-        lambda c: _fully_scaled(c).nominal_tension_N,
+        lambda c: fully_scaled_model(c).nominal_tension_N,
     )
     yield Row(
         "Sec. 4, Eq. (12)",
         "fully scaled l0m",
         "m",
         "103.4",
-        lambda c: _fully_scaled(c).initial_length_m,
+        lambda c: fully_scaled_model(c).initial_length_m,
     )
     yield Row(
         "Sec. 4, Eq. (13)",
         "fully scaled m_em",
         "kg",
         "17.84",
-        lambda c: _fully_scaled(c).car_mass_kg,
+        lambda c: fully_scaled_model(c).car_mass_kg,
     )
     yield Row(
         "Sec. 4",
@@ -201,7 +179,7 @@ def secs_2_to_4() -> Iterator[Row]:
         "practical T0m from v_maxm = 3.53 m/s",
         "N",
         "144",
-        lambda c: _practical(c).nominal_tension_N,
+        lambda c: practical_model(c).nominal_tension_N,
         _practical_tension_note,
     )
     yield Row("Sec. 4", "Π7m", "-", "1.3e-5", lambda c: pi7(model(c)))
@@ -218,16 +196,20 @@ def secs_2_to_4() -> Iterator[Row]:
         "a_maxm from Π6",
         "m/s^2",
         "25.4",
-        lambda c: _practical(c).max_acceleration_m_s2,
+        lambda c: practical_model(c).max_acceleration_m_s2,
         lambda c: (
             "The paper says Π5; the acceleration follows from Π6 = a ρ l0/T0 (ERRATA). "
-            f"Π6 with T0m = {_practical(c).nominal_tension_N:.2f} N from Eq. (14) gives "
-            f"{_practical(c).max_acceleration_m_s2:.2f} m/s^2; with T0m rounded to 144 N first, "
+            f"Π6 with T0m = {practical_model(c).nominal_tension_N:.2f} N from Eq. (14) gives "
+            f"{practical_model(c).max_acceleration_m_s2:.2f} m/s^2; with T0m rounded to 144 N first, "
             f"as the paper did, {_a_from_pi6(c, 144.0):.2f} m/s^2. Table 2 keeps 25.4 m/s^2."
         ),
     )
     yield Row(
-        "Sec. 4, Table 2", "l_endm from Π4", "m", "0.31", lambda c: _practical(c).final_length_m
+        "Sec. 4, Table 2",
+        "l_endm from Π4",
+        "m",
+        "0.31",
+        lambda c: practical_model(c).final_length_m,
     )
     yield Row(
         "Sec. 4",

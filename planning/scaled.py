@@ -13,13 +13,15 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from planning.profile import PiecewiseProfile
 from planning.quintic import PAPER_BETA, quintic_for
 from symbolic.errors import ParameterError
 from symbolic.parameters import Case, Elevator
-from symbolic.scaling import Similarity, practical_design
+from symbolic.scaling import Similarity, practical_model
 
 __all__ = [
     "MODEL_VARIANTS",
@@ -63,16 +65,11 @@ def table6_similarity(case: Case) -> Similarity:
     drive = case.model.drive
     if drive is None:
         raise ParameterError("model.drive", None, "is needed for the table6 variant")
-    speed = drive.motor_working_speed_rpm / 60.0 / drive.gear_ratio * np.pi
-    speed *= TABLE6_EFFECTIVE_PULLEY_DIAMETER_M
-    model = practical_design(
-        p,
-        linear_density_kg_m=m.linear_density_kg_m,
-        bending_stiffness_N_m2=m.bending_stiffness_N_m2,
+    effective = dataclasses.replace(drive, pulley_diameter_m=TABLE6_EFFECTIVE_PULLEY_DIAMETER_M)
+    model = practical_model(
+        case,
         initial_length_m=p.initial_length_m * m.travel_m / p.travel_m,
-        max_velocity_m_s=float(speed),
-        car_mass_kg=m.car_mass_kg,
-        gravity_sign=m.gravity_sign,
+        max_velocity_m_s=effective.car_speed_m_s(drive.motor_working_speed_rpm),
     )
     return Similarity(p, model)
 

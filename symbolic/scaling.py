@@ -14,11 +14,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from symbolic.errors import ParameterError
-from symbolic.parameters import Elevator, System
+from symbolic.parameters import Case, Elevator, System
 
 ArrayOrFloat = float | np.ndarray
 
-__all__ = ["QUANTITY_DIMENSIONS", "Similarity", "fully_scaled_design", "practical_design"]
+__all__ = [
+    "QUANTITY_DIMENSIONS",
+    "Similarity",
+    "fully_scaled_design",
+    "fully_scaled_model",
+    "practical_design",
+    "practical_model",
+]
 
 
 def _elevator(system: System | Elevator) -> Elevator:
@@ -192,3 +199,30 @@ class Similarity:
     def coefficient_ratio(self, power: int) -> float:
         """C_nm / C_np of a polynomial term (t − t_i)^n of a position, Eq. (51)."""
         return self.length_ratio / self.time_ratio**power
+
+
+def fully_scaled_model(case: Case) -> Elevator:
+    """:func:`fully_scaled_design` for the band of the case's model."""
+    m = case.model.elevator
+    return fully_scaled_design(
+        case.prototype,
+        linear_density_kg_m=m.linear_density_kg_m,
+        bending_stiffness_N_m2=m.bending_stiffness_N_m2,
+    )
+
+
+def practical_model(
+    case: Case, *, initial_length_m: float | None = None, max_velocity_m_s: float | None = None
+) -> Elevator:
+    """:func:`practical_design` for the case's model: its band, car mass and gravity sign,
+    and its height and v_max unless others are given."""
+    m = case.model.elevator
+    return practical_design(
+        case.prototype,
+        linear_density_kg_m=m.linear_density_kg_m,
+        bending_stiffness_N_m2=m.bending_stiffness_N_m2,
+        initial_length_m=m.initial_length_m if initial_length_m is None else initial_length_m,
+        max_velocity_m_s=m.max_velocity_m_s if max_velocity_m_s is None else max_velocity_m_s,
+        car_mass_kg=m.car_mass_kg,
+        gravity_sign=m.gravity_sign,
+    )
