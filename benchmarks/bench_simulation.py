@@ -5,7 +5,8 @@ vectorised numpy right-hand side, at tolerances where both give the energy curve
 
 Prototype over its 38 s flight, model over the corresponding 0.79 s, 1000 output intervals.
 The accuracy of every run is measured against a CVODES reference at rtol 1e-11. Times
-are wall-clock seconds of one solve, after a first solve that pays the symbolic build.
+are the best of ``--repeat`` wall-clock solves (this machine's timings scatter by up to
+50 %), ours after a first solve that pays the symbolic build and any compilation.
 """
 
 from __future__ import annotations
@@ -93,10 +94,10 @@ def numpy_rhs(system, profile, n):
 TOLERANCES = (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)
 
 
-def loosest(run, limit_s: float) -> tuple[float, float, int, float]:
+def loosest(run, limit_s: float, tolerances=TOLERANCES) -> tuple[float, float, int, float]:
     """(rtol, seconds, steps, error) at the loosest tolerance whose energy error is within
     TARGET_ACCURACY, scanning from loose to tight; nan where none is (or time runs out)."""
-    for rtol in TOLERANCES:
+    for rtol in tolerances:
         seconds, steps, error = run(rtol)
         if error <= TARGET_ACCURACY:
             return rtol, seconds, steps, error
@@ -112,14 +113,22 @@ def main() -> None:
     parser.add_argument(
         "--limit", type=float, default=120.0, help="give a solver up beyond this [s]"
     )
+    parser.add_argument("--repeat", type=int, default=2, help="best of this many solves")
+    parser.add_argument("--scipy", default="DOP853,LSODA,BDF", help="SciPy methods to run")
+    parser.add_argument(
+        "--tolerances",
+        default=",".join(f"{x:g}" for x in TOLERANCES),
+        help="rtol values to scan, loose to tight (shorten it for large n)",
+    )
     args = parser.parse_args()
+    tolerances = tuple(float(x) for x in args.tolerances.split(","))
     case = paper_case()
     s = Similarity.between(case.prototype, case.model)
     print(
         f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, casadi {ca.__version__}"
     )
     print(
-        f"each solver at the loosest rtol of {TOLERANCES} that gives the energy to {TARGET_ACCURACY:g}"
+        f"each solver at the loosest rtol of {tolerances} that gives the energy to {TARGET_ACCURACY:g}"
     )
     print(
         f"{'target':10}{'n':>5}  {'method':26}{'rtol':>8}{'time [s]':>10}{'steps':>9}{'energy err':>12}{'speed-up':>10}"
@@ -133,7 +142,7 @@ def main() -> None:
         motion = car_motion(profile, e.initial_length_m)
         end = s.to_model("time", 38.0) if target == "model" else 38.0
         for n in (int(x) for x in args.modes.split(",")):
-            ref = simulate(system, motion, end, modes=n, rtol=1e-11)
+            ref = simulate(system, motion, end, modes=n, rtol=1e-11, backend="native")
             scale = np.max(np.abs(ref.energy_J))
             P = np.tile(
                 [
@@ -151,10 +160,13 @@ def main() -> None:
                     simulate(
                         system, motion, end, modes=n, rtol=rtol, backend=backend
                     )  # builds once
-                    t0 = time.perf_counter()
-                    r = simulate(system, motion, end, modes=n, rtol=rtol, backend=backend)
+                    best = np.inf
+                    for _ in range(args.repeat):
+                        t0 = time.perf_counter()
+                        r = simulate(system, motion, end, modes=n, rtol=rtol, backend=backend)
+                        best = min(best, time.perf_counter() - t0)
                     return (
-                        time.perf_counter() - t0,
+                        best,
                         r.stats["nsteps"],
                         np.max(np.abs(r.energy_J - ref.energy_J)) / scale,
                     )
@@ -172,17 +184,21 @@ def main() -> None:
 
             def scipy_run(method: str):
                 def run(rtol: float) -> tuple[float, int, float]:
-                    t0 = time.perf_counter()
-                    sol = solve_ivp(
-                        f,
-                        (0.0, end),
-                        x0,
-                        method=method,
-                        t_eval=ref.time_s,
-                        rtol=rtol,
-                        atol=1e-2 * rtol * np.max(np.abs(x0[:n])),
-                    )
-                    seconds = time.perf_counter() - t0
+                    seconds = np.inf
+                    for _ in range(args.repeat):
+                        t0 = time.perf_counter()
+                        sol = solve_ivp(
+                            f,
+                            (0.0, end),
+                            x0,
+                            method=method,
+                            t_eval=ref.time_s,
+                            rtol=rtol,
+                            atol=1e-2 * rtol * np.max(np.abs(x0[:n])),
+                        )
+                        seconds = min(seconds, time.perf_counter() - t0)
+                        if seconds > args.limit:
+                            break
                     if not sol.success:
                         return seconds, sol.nfev, np.inf
                     E = np.asarray(
@@ -199,11 +215,15 @@ def main() -> None:
 
                 return run
 
-            rows = [("hoistcable CVODES, mx", loosest(ours("mx"), args.limit))]
-            if n <= 40:
-                rows.append(("hoistcable CVODES, jit", loosest(ours("jit"), args.limit)))
-            for method in ("DOP853", "LSODA", "BDF"):
-                rows.append((f"scipy {method}", loosest(scipy_run(method), args.limit)))
+            rows = [("hoistcable CVODES, native", loosest(ours("native"), args.limit, tolerances))]
+            if n <= 60:
+                rows.append(("hoistcable CVODES, mx", loosest(ours("mx"), args.limit, tolerances)))
+            if n <= 30:
+                rows.append(
+                    ("hoistcable CVODES, jit", loosest(ours("jit"), args.limit, tolerances))
+                )
+            for method in args.scipy.split(","):
+                rows.append((f"scipy {method}", loosest(scipy_run(method), args.limit, tolerances)))
             scipy_times = [
                 r[1][1] for r in rows if r[0].startswith("scipy") and np.isfinite(r[1][1])
             ]

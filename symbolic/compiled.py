@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import platform
 import shutil
 import subprocess
 import sys
@@ -15,7 +16,7 @@ from pathlib import Path
 
 import casadi as ca
 
-__all__ = ["cache_folder", "compiled"]
+__all__ = ["build_library", "cache_folder", "compiled"]
 
 _LOADED: dict[str, ca.Function] = {}
 
@@ -23,6 +24,65 @@ _LOADED: dict[str, ca.Function] = {}
 def cache_folder() -> Path:
     """``$HOISTCABLE_CACHE`` or ``~/.cache/hoistcable``."""
     return Path(os.environ.get("HOISTCABLE_CACHE", Path.home() / ".cache" / "hoistcable"))
+
+
+def _processor() -> bytes:
+    """What ``-march=native`` compiles for: the CPU's model and feature flags."""
+    try:
+        lines = Path("/proc/cpuinfo").read_text().splitlines()
+    except OSError:
+        return platform.processor().encode()
+    wanted = [x for x in lines if x.startswith(("model name", "flags", "Features"))]
+    return "\n".join(dict.fromkeys(wanted)).encode()
+
+
+def _no_compiler(fallback: str) -> None:
+    print(f"hoistcable: no C compiler found; using the {fallback} right-hand side", file=sys.stderr)
+
+
+def _compiler() -> str | None:
+    return shutil.which(os.environ.get("CC", "gcc")) or shutil.which("cc")
+
+
+def build_library(
+    name: str, source: str, *, flags: tuple[str, ...] = ("-O2",), notice: str = "uncompiled"
+) -> Path | None:
+    """The shared library of the C ``source``, from the disk cache (keyed by the source,
+    the flags, the CasADi version and, for ``-march=native``, the processor) or compiled
+    now; None, with a one-line notice on stderr naming the ``notice`` fallback, when no C
+    compiler is found or it fails."""
+    compiler = _compiler()
+    if compiler is None:
+        _no_compiler(notice)
+        return None
+    key = hashlib.sha256(
+        source.encode()
+        + ca.__version__.encode()
+        + " ".join(flags).encode()
+        + (_processor() if "-march=native" in flags else b"")
+    ).hexdigest()[:20]
+    folder = cache_folder()
+    library = folder / f"{name}-{key}.so"
+    if library.exists():
+        return library
+    folder.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        c_file = Path(tmp, f"{name}.c")
+        c_file.write_text(source)
+        partial = folder / f".{library.name}.{os.getpid()}.tmp"
+        command = [compiler, *flags, "-fPIC", "-shared", str(c_file), "-o", str(partial), "-lm"]
+        done = subprocess.run(command, capture_output=True, text=True)
+        if done.returncode != 0:
+            first = (done.stderr.strip().splitlines() or ["no message"])[0]
+            print(
+                f"hoistcable: {Path(compiler).name} failed on {name} ({first}); "
+                f"using the {notice} right-hand side",
+                file=sys.stderr,
+            )
+            partial.unlink(missing_ok=True)
+            return None
+        os.replace(partial, library)
+    return library
 
 
 def compiled(
@@ -40,11 +100,8 @@ def compiled(
     with it: ``jacobian`` (CVODES asks for it at set-up) and ``reverse`` (the adjoint that
     reverse-mode gradients through the compiled function need).
     """
-    compiler = shutil.which(os.environ.get("CC", "gcc")) or shutil.which("cc")
-    if compiler is None:
-        print(
-            "hoistcable: no C compiler found; using the uncompiled right-hand side", file=sys.stderr
-        )
+    if _compiler() is None:
+        _no_compiler("uncompiled")
         return function
     fingerprint = hashlib.sha256(function.serialize().encode()).hexdigest()
     if fingerprint in _LOADED:
@@ -59,28 +116,9 @@ def compiled(
         if "reverse" in derivatives:
             generator.add(expanded.reverse(1))
         generator.generate(tmp + os.sep)
-        source = Path(tmp, f"{name}.c").read_bytes()
-        key = hashlib.sha256(
-            source + ca.__version__.encode() + " ".join(flags).encode()
-        ).hexdigest()[:20]
-        folder = cache_folder()
-        library = folder / f"{name}-{key}.so"
-        if not library.exists():
-            folder.mkdir(parents=True, exist_ok=True)
-            partial = folder / f".{library.name}.{os.getpid()}.tmp"
-            subprocess.run(
-                [
-                    compiler,
-                    *flags,
-                    "-fPIC",
-                    "-shared",
-                    str(Path(tmp, f"{name}.c")),
-                    "-o",
-                    str(partial),
-                    "-lm",
-                ],
-                check=True,
-            )
-            os.replace(partial, library)
+        source = Path(tmp, f"{name}.c").read_text()
+    library = build_library(name, source, flags=flags)
+    if library is None:
+        return function
     _LOADED[fingerprint] = ca.external(name, str(library))
     return _LOADED[fingerprint]
