@@ -169,6 +169,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         profile.end_time_s,
         modes=args.modes,
         intervals=args.intervals,
+        rtol=args.rtol,
+        backend=args.backend,
     )
     if args.output:
         columns = {
@@ -197,6 +199,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         "energy_max_J": float(result.energy_J.max()),
         "peak_particle_displacement_m": float(abs(result.particle_displacement_m).max()),
         "particle_offset_m": result.particle_offset_m,
+        "backend": args.backend,
         "stats": result.stats,
     }
     if args.json:
@@ -454,6 +457,15 @@ def _parser() -> argparse.ArgumentParser:
         "--modes", type=int, default=30, metavar="N", help="number of trial functions (default 30)"
     )
     p.add_argument("--intervals", type=int, default=1000, help="output intervals (default 1000)")
+    p.add_argument(
+        "--rtol", type=float, default=1e-8, help="CVODES relative tolerance (default 1e-8)"
+    )
+    p.add_argument(
+        "--backend",
+        choices=("native", "mx", "jit"),
+        default="native",
+        help="right-hand side: compiled C kernel (default), CasADi's VM, or all-SX JIT",
+    )
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("-o", "--output", metavar="FILE.csv", help="write the response as CSV")
     p.add_argument("--plot", metavar="FILE.png", help="draw displacement, velocity and energy")

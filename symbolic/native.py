@@ -5,8 +5,10 @@ Only seven scalar coefficients of Eq. (58) vary in time; the rest is five produc
 constant dense n x n matrices with q and q̇. CasADi's virtual machine and its generated C
 multiply dense matrices through sparsity-indexed loops that the compiler cannot vectorise;
 this kernel stores the four matrices row-major, fuses the five products into one pass
-over the rows and lets the compiler vectorise the sums (``#pragma omp simd``), so a
-right-hand side at n = 100 costs a few microseconds instead of tens.
+over the rows and lets the compiler vectorise the sums (``#pragma omp simd``, and
+``-march=native``, so the disk cache is keyed by the processor too). Inside CVODES a
+right-hand side at n = 100 then costs 28 µs instead of 188 µs
+(``benchmarks/bench_rhs_cost.py``).
 
 :func:`cable_rhs` compiles one library per case and n: the car's motion and tension
 (CasADi code of ``t -> c``, the coefficients of :func:`coefficients`) and the kernel, so

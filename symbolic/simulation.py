@@ -139,6 +139,10 @@ def simulate(
         raise ParameterError("intervals", intervals, "must be a whole number >= 1")
     if not end_time_s > start_time_s:
         raise ParameterError("end_time_s", end_time_s, f"must be > start_time_s = {start_time_s}")
+    if not 0.0 < rtol < 1.0:
+        raise ParameterError("rtol", rtol, "must be in (0, 1)")
+    if atol is not None and not atol > 0.0:
+        raise ParameterError("atol", atol, "must be > 0")
     if method not in ("adams", "bdf"):
         raise ParameterError("method", method, "must be 'adams' or 'bdf'")
     iteration = iteration or ("functional" if method == "adams" else "newton")

@@ -144,6 +144,27 @@ def test_bad_modes_is_one_line(capsys):
     assert "modes = 0" in capsys.readouterr().err
 
 
+def test_bad_tolerance_is_one_line(capsys):
+    assert main(["simulate", "--rtol", "0"]) == 2
+    err = capsys.readouterr().err
+    errors = [x for x in err.splitlines() if x.startswith("hoistcable: error")]
+    assert errors == ["hoistcable: error: rtol = 0.0: must be in (0, 1)"]
+    assert "Traceback" not in err
+
+
+def test_simulate_backends_agree(capsys):
+    # The same ODE through the compiled kernel and CasADi's VM: at rtol 1e-10 the energies
+    # agree to about the tolerance (1e-8 allows 100x).
+    energies = {}
+    for backend in ("native", "mx"):
+        args = ["simulate", "--target", "model", "--modes", "5", "--intervals", "20"]
+        assert main([*args, "--rtol", "1e-10", "--backend", backend, "--json"]) == 0
+        data = json.loads(capsys.readouterr().out)
+        assert data["backend"] == backend
+        energies[backend] = data["energy_end_J"]
+    assert abs(energies["native"] / energies["mx"] - 1) < 1e-8
+
+
 def test_optimize_json_and_profile_file(capsys, tmp_path):
     out = tmp_path / "opt.json"
     assert (

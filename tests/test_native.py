@@ -94,6 +94,7 @@ def test_without_a_compiler_native_falls_back_with_one_line(
     monkeypatch.setenv("HOISTCABLE_CACHE", str(tmp_path / "cache"))
     native.kernel.cache_clear()
     monkeypatch.setattr(compiled, "_LOADED", {})
+    monkeypatch.setattr(native, "_RHS", {})  # nothing compiled earlier in this process
     try:
         fallback = simulate(case.model, motion, 0.1, modes=5, intervals=10, backend="native")
     finally:
@@ -116,3 +117,20 @@ def test_a_failing_compiler_falls_back(case, monkeypatch, tmp_path, capsys):
     err = capsys.readouterr().err
     assert "cc failed on probe (fake: cannot compile); using the MX right-hand side" in err
     assert list((tmp_path / "cache").iterdir()) == []  # no partial library left behind
+
+
+def test_a_repeated_run_compiles_nothing(case, motion, monkeypatch, tmp_path):
+    # First run compiles into a fresh cache; the second, with the in-memory cache emptied,
+    # must load the library from disk without calling the compiler.
+    monkeypatch.setenv("HOISTCABLE_CACHE", str(tmp_path))
+    monkeypatch.setattr(native, "_RHS", {})
+    first = simulate(case.model, motion, 0.1, modes=4, intervals=10)
+    assert len(list(tmp_path.glob("cable_rhs_4_*.so"))) == 1
+
+    def no_compiler(*args, **kwargs):
+        raise AssertionError("the compiler was called again")
+
+    monkeypatch.setattr(compiled.subprocess, "run", no_compiler)
+    monkeypatch.setattr(native, "_RHS", {})
+    again = simulate(case.model, motion, 0.1, modes=4, intervals=10)
+    assert np.array_equal(first.energy_J, again.energy_J)
