@@ -16,7 +16,7 @@ from pathlib import Path
 
 import casadi as ca
 
-__all__ = ["build_library", "cache_folder", "compiled"]
+__all__ = ["build_library", "cache_folder", "compiled", "generated_c"]
 
 _LOADED: dict[str, ca.Function] = {}
 
@@ -36,12 +36,18 @@ def _processor() -> bytes:
     return "\n".join(dict.fromkeys(wanted)).encode()
 
 
-def _no_compiler(fallback: str) -> None:
-    print(f"hoistcable: no C compiler found; using the {fallback} right-hand side", file=sys.stderr)
-
-
 def _compiler() -> str | None:
     return shutil.which(os.environ.get("CC", "gcc")) or shutil.which("cc")
+
+
+def generated_c(name: str, functions: list[ca.Function]) -> str:
+    """The C source CasADi generates for ``functions`` in one file ``name.c``."""
+    with tempfile.TemporaryDirectory() as tmp:
+        generator = ca.CodeGenerator(f"{name}.c")
+        for function in functions:
+            generator.add(function)
+        generator.generate(tmp + os.sep)
+        return Path(tmp, f"{name}.c").read_text()
 
 
 def build_library(
@@ -53,7 +59,9 @@ def build_library(
     compiler is found or it fails."""
     compiler = _compiler()
     if compiler is None:
-        _no_compiler(notice)
+        print(
+            f"hoistcable: no C compiler found; using the {notice} right-hand side", file=sys.stderr
+        )
         return None
     key = hashlib.sha256(
         source.encode()
@@ -100,24 +108,17 @@ def compiled(
     with it: ``jacobian`` (CVODES asks for it at set-up) and ``reverse`` (the adjoint that
     reverse-mode gradients through the compiled function need).
     """
-    if _compiler() is None:
-        _no_compiler("uncompiled")
-        return function
     fingerprint = hashlib.sha256(function.serialize().encode()).hexdigest()
     if fingerprint in _LOADED:
         return _LOADED[fingerprint]
     expanded = function.expand() if expand and function.is_a("MXFunction") else function
     name = expanded.name()
-    with tempfile.TemporaryDirectory() as tmp:
-        generator = ca.CodeGenerator(f"{name}.c")
-        generator.add(expanded)
-        if "jacobian" in derivatives:
-            generator.add(expanded.jacobian())
-        if "reverse" in derivatives:
-            generator.add(expanded.reverse(1))
-        generator.generate(tmp + os.sep)
-        source = Path(tmp, f"{name}.c").read_text()
-    library = build_library(name, source, flags=flags)
+    functions = [expanded]
+    if "jacobian" in derivatives:
+        functions.append(expanded.jacobian())
+    if "reverse" in derivatives:
+        functions.append(expanded.reverse(1))
+    library = build_library(name, generated_c(name, functions), flags=flags)
     if library is None:
         return function
     _LOADED[fingerprint] = ca.external(name, str(library))

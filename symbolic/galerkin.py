@@ -28,6 +28,7 @@ __all__ = [
     "PARAMETER_NAMES",
     "energy_function",
     "modal_ode",
+    "ode_coefficients",
     "system_matrices",
 ]
 
@@ -41,7 +42,8 @@ def _symbols(sym: type) -> tuple:
     return l, l_dot, l_ddot, T0a, p
 
 
-def _coefficients(l, l_dot, l_ddot, T0a, p):
+def ode_coefficients(l, l_dot, l_ddot, T0a, p) -> dict:
+    """The scalar coefficients of the constant matrices in Eq. (58) (and ρ), p = (ρ, EI, g, e)."""
     rho, EI, g, e = (p[i] for i in range(4))
     alpha = l_dot / l
     return {
@@ -63,7 +65,7 @@ def system_matrices(n: int) -> ca.Function:
     :func:`modal_ode`, which never forms them."""
     m: ModalIntegrals = modal_integrals(n)
     l, l_dot, l_ddot, T0a, p = _symbols(ca.SX)
-    k = _coefficients(l, l_dot, l_ddot, T0a, p)
+    k = ode_coefficients(l, l_dot, l_ddot, T0a, p)
     I = ca.DM.eye(n)
     A, C, D, E, F = (ca.DM(x) for x in (m.A, m.C, m.D, m.E, m.F))
     M = k["rho"] * I
@@ -105,7 +107,7 @@ def modal_ode(n: int) -> ca.Function:
     x = ca.MX.sym("x", 2 * n)
     l, l_dot, l_ddot, T0a, p = _symbols(ca.MX)
     q, q_dot = x[:n], x[n:]
-    k = _coefficients(l, l_dot, l_ddot, T0a, p)
+    k = ode_coefficients(l, l_dot, l_ddot, T0a, p)
     Aq, Aqd, Cq, Dq, Eq, Fq = _dense_products(n, q, q_dot)
     force = (
         k["G"] * Aqd
@@ -132,7 +134,7 @@ def energy_function(n: int) -> ca.Function:
     x = ca.MX.sym("x", 2 * n)
     l, l_dot, l_ddot, T0a, p = _symbols(ca.MX)
     q, q_dot = x[:n], x[n:]
-    k = _coefficients(l, l_dot, l_ddot, T0a, p)
+    k = ode_coefficients(l, l_dot, l_ddot, T0a, p)
     Aq, _, Cq, Dq, Eq, Fq = _dense_products(n, q, q_dot)
     Sq = -k["K_I"] * q - k["K_C"] * Cq + k["K_E"] * Eq + k["K_D"] * Dq + k["K_F"] * Fq
     energy = 0.5 * (k["rho"] * ca.dot(q_dot, q_dot) + k["G"] * ca.dot(q_dot, Aq) + ca.dot(q, Sq))

@@ -20,14 +20,12 @@ from __future__ import annotations
 
 import functools
 import hashlib
-import os
-import tempfile
-from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
-from symbolic.compiled import build_library
+from symbolic.compiled import build_library, generated_c
+from symbolic.galerkin import ode_coefficients
 from symbolic.trial_functions import modal_integrals
 
 __all__ = ["COEFFICIENT_NAMES", "FLAGS", "cable_rhs", "coefficients", "kernel"]
@@ -38,19 +36,10 @@ COEFFICIENT_NAMES = ("G", "H", "I", "C", "E", "D", "F")
 
 
 def coefficients(l, l_dot, l_ddot, T0a, p) -> list:
-    """The seven coefficients of Eq. (58) divided by ρ (CasADi or float), with
-    p = (ρ, EI, g, e)."""
-    rho, EI, g, e = (p[i] for i in range(4))
-    alpha = l_dot / l
-    return [
-        2 * alpha,  # G = 2ρ l̇/l A, Eq. (B.7)
-        l_ddot / l - alpha**2,  # H, Eq. (B.9)
-        alpha**2 / 4,  # K, Eq. (B.8): ρ (l̇/l)² (I/4 − C)
-        -(alpha**2),
-        (e * g - l_ddot) / l,  # ρ (e g − l̈)/l E
-        T0a / (rho * l**2),  # T0a/l² D
-        EI / (rho * l**4),  # EI/l⁴ F, F = diag z⁴
-    ]
+    """The seven coefficients of Eq. (58) (those of :mod:`symbolic.galerkin`) divided by ρ,
+    in the order of :data:`COEFFICIENT_NAMES` (CasADi or float), with p = (ρ, EI, g, e)."""
+    k = ode_coefficients(l, l_dot, l_ddot, T0a, p)
+    return [k[name] / k["rho"] for name in ("G", "H", "K_I", "K_C", "K_E", "K_D", "K_F")]
 
 
 def _array(name: str, values: np.ndarray) -> str:
@@ -297,12 +286,7 @@ def cable_rhs(n: int, coefficient_function: ca.Function) -> ca.Function | None:
         return _RHS[name]
     coef = ca.Function(f"{name}_c", [t], [c])
     dcoef = ca.Function(f"{name}_dc", [t], [ca.densify(ca.jacobian(c, t))])
-    with tempfile.TemporaryDirectory() as tmp:
-        generator = ca.CodeGenerator(f"{name}_coefficients.c", {"with_header": False})
-        generator.add(coef)
-        generator.add(dcoef)
-        generator.generate(tmp + os.sep)
-        generated = Path(tmp, f"{name}_coefficients.c").read_text()
+    generated = generated_c(f"{name}_coefficients", [coef, dcoef])
     work = max(g.sz_arg() + g.sz_res() + g.sz_iw() + g.sz_w() for g in (coef, dcoef)) + 1
     source = generated + _source(n, name, True).replace("@CW@", str(work))
     library = build_library(name, source, flags=FLAGS, notice="uncompiled (MX)")
