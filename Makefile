@@ -5,7 +5,7 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 
-.PHONY: run test lint format clean
+.PHONY: run test layers format clean
 
 $(BIN)/python:
 	$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "hoistcable needs Python 3.11 or newer")'
@@ -26,8 +26,15 @@ run: $(VENV)/.installed
 test: $(VENV)/.installed-test
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
-	$(BIN)/lint-imports
+	$(MAKE) layers
 	$(BIN)/python -m pytest
+
+# The layer contract is checked on the installed package (the layers live in three folders
+# that only the install joins under hoistcable), away from the source tree.
+layers: $(VENV)/.installed-test
+	rm -rf $(VENV)/layers
+	$(BIN)/python -m pip install --quiet --no-deps --target $(VENV)/layers .
+	cd $(VENV)/layers && PYTHONPATH=. ../bin/lint-imports --config $(CURDIR)/pyproject.toml
 
 format: $(VENV)/.installed-test
 	$(BIN)/ruff format .

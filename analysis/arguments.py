@@ -17,8 +17,8 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import NoReturn, TypeVar
 
-from symbolic.errors import ParameterError
-from symbolic.files import check_writable
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.files import check_writable
 
 __all__ = [
     "MAX_FREQUENCY_MODES",
@@ -204,10 +204,10 @@ def check_planned_trip(args: argparse.Namespace) -> None:
     command = getattr(args, "command", None)
     if command not in ("optimize", "tradeoff", "compare"):
         return
-    from planning.catalog import named_profile
-    from planning.feasibility import check_trip_tension
-    from planning.quintic import quintic_for
-    from symbolic.config import load_case
+    from hoistcable.planning.catalog import named_profile
+    from hoistcable.planning.feasibility import check_trip_tension
+    from hoistcable.planning.quintic import quintic_for
+    from hoistcable.symbolic.config import load_case
 
     case = load_case(args.config)
     if command == "compare":

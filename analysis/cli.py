@@ -9,31 +9,32 @@ from collections.abc import Callable, Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING
 
-from analysis import arguments as types
-from planning.catalog import KINDS, TARGETS
-from planning.optimal import OBJECTIVES
-from planning.scaled import MODEL_VARIANTS
-from symbolic import strict_json as json  # every --json is strict: no NaN, no Infinity
-from symbolic.bases import BASES
-from symbolic.config import load_case
-from symbolic.errors import HoistcableError, ParameterError
-from symbolic.files import check_writable, write_text_atomic
+from hoistcable import __version__
+from hoistcable.analysis import arguments as types
+from hoistcable.planning.catalog import KINDS, TARGETS
+from hoistcable.planning.optimal import OBJECTIVES
+from hoistcable.planning.scaled import MODEL_VARIANTS
+from hoistcable.symbolic import strict_json as json  # every --json is strict: no NaN, no Infinity
+from hoistcable.symbolic.bases import BASES
+from hoistcable.symbolic.config import load_case
+from hoistcable.symbolic.errors import HoistcableError, ParameterError
+from hoistcable.symbolic.files import check_writable, write_text_atomic
 
 if TYPE_CHECKING:
-    from planning.profile import PiecewiseProfile
-    from symbolic.parameters import Case
+    from hoistcable.planning.profile import PiecewiseProfile
+    from hoistcable.symbolic.parameters import Case
 
 __all__ = ["main"]
 
 
 def _cmd_design(args: argparse.Namespace) -> int:
-    from analysis.design import (
+    from hoistcable.analysis.design import (
         design_summary,
         format_design,
         format_optimization,
         optimization_summary,
     )
-    from symbolic.config import load_lab
+    from hoistcable.symbolic.config import load_lab
 
     case, lab = load_case(args.config), load_lab(args.config)
     summary = design_summary(case, lab)
@@ -49,7 +50,7 @@ def _cmd_design(args: argparse.Namespace) -> int:
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    from analysis.reproduction import build_table, format_markdown, format_text
+    from hoistcable.analysis.reproduction import build_table, format_markdown, format_text
 
     results = build_table(load_case(args.config))
     if args.json:
@@ -75,7 +76,7 @@ def _beta(text: str) -> float:
 def _profile_from_args(
     args: argparse.Namespace, case: Case, target: str | None = None
 ) -> PiecewiseProfile:
-    from planning.catalog import named_profile
+    from hoistcable.planning.catalog import named_profile
 
     return named_profile(
         case,
@@ -88,7 +89,7 @@ def _profile_from_args(
 
 
 def _cmd_profile(args: argparse.Namespace) -> int:
-    from analysis.profile_report import (
+    from hoistcable.analysis.profile_report import (
         compare_quintic_ruckig,
         format_comparison,
         format_profile,
@@ -104,7 +105,7 @@ def _cmd_profile(args: argparse.Namespace) -> int:
     if args.output:
         profile.save(args.output, force=args.force)
     if args.plot:
-        from analysis.plots import plot_profiles, save_figure
+        from hoistcable.analysis.plots import plot_profiles, save_figure
 
         title = (
             f"{profile.kind} profile, {args.target} (Fig. {4 if args.target == 'prototype' else 5})"
@@ -119,7 +120,7 @@ def _cmd_profile(args: argparse.Namespace) -> int:
 
 
 def _cmd_servo_table(args: argparse.Namespace) -> int:
-    from planning.drive_formats import DriveOptions, drive_table, write_drive_table
+    from hoistcable.planning.drive_formats import DriveOptions, drive_table, write_drive_table
 
     case = load_case(args.config)
     drive = case.target(args.target).drive
@@ -176,13 +177,13 @@ def _cycle(text: str) -> float | str:
 
 
 def _cmd_tension(args: argparse.Namespace) -> int:
-    from analysis.tension_study import tension_study
+    from hoistcable.analysis.tension_study import tension_study
 
     case = load_case(args.config)
     profile = _profile_from_args(args, case)
     study = tension_study(case.target(args.target), profile, friction_coefficient=args.mu)
     if args.plot:
-        from analysis.plots import plot_tensions, save_figure
+        from hoistcable.analysis.plots import plot_tensions, save_figure
 
         panels = {}
         for target, letter in (("prototype", "a"), ("model", "b")):
@@ -206,8 +207,8 @@ def _cmd_tension(args: argparse.Namespace) -> int:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from planning.motion import car_motion
-    from symbolic.simulation import simulate
+    from hoistcable.planning.motion import car_motion
+    from hoistcable.symbolic.simulation import simulate
 
     case = load_case(args.config)
     system = case.target(args.target)
@@ -241,7 +242,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         ]
         write_text_atomic(args.output, "\n".join(lines) + "\n", force=args.force)
     if args.plot:
-        from analysis.plots import plot_simulation, save_figure
+        from hoistcable.analysis.plots import plot_simulation, save_figure
 
         title = f"{args.target}, {profile.kind} profile, n = {args.modes}"
         save_figure(plot_simulation(result, title), args.plot, force=args.force)
@@ -271,7 +272,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
 
 def _cmd_frequencies(args: argparse.Namespace) -> int:
-    from analysis.frequency_table import format_frequencies, frequency_table
+    from hoistcable.analysis.frequency_table import format_frequencies, frequency_table
 
     case = load_case(args.config)
     table = frequency_table(
@@ -282,7 +283,7 @@ def _cmd_frequencies(args: argparse.Namespace) -> int:
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
-    from analysis.comparison import compare_model_with_prototype
+    from hoistcable.analysis.comparison import compare_model_with_prototype
 
     case = load_case(args.config)
     if args.plot:
@@ -292,7 +293,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
         case, modes=args.modes, intervals=args.intervals, basis=args.basis
     )
     if args.plot:
-        from analysis.plots import plot_comparison, save_figure
+        from hoistcable.analysis.plots import plot_comparison, save_figure
 
         save_figure(plot_comparison(comparison), args.plot, force=args.force)
     summary = comparison.summary()
@@ -308,7 +309,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 
 def _cmd_convergence(args: argparse.Namespace) -> int:
-    from analysis.convergence import convergence_study, format_convergence
+    from hoistcable.analysis.convergence import convergence_study, format_convergence
 
     study = convergence_study(
         load_case(args.config),
@@ -322,7 +323,7 @@ def _cmd_convergence(args: argparse.Namespace) -> int:
 
 
 def _cmd_export(args: argparse.Namespace) -> int:
-    from symbolic.export import write_export
+    from hoistcable.symbolic.export import write_export
 
     case = load_case(args.config)
     path = write_export(
@@ -333,8 +334,8 @@ def _cmd_export(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from analysis.report import build_report
-    from symbolic.config import load_lab
+    from hoistcable.analysis.report import build_report
+    from hoistcable.symbolic.config import load_lab
 
     case = load_case(args.config)
     lab = load_lab(args.config)
@@ -344,7 +345,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_optimize(args: argparse.Namespace) -> int:
-    from planning.optimal import Comfort, optimize_profile, verify_optimal
+    from hoistcable.planning.optimal import Comfort, optimize_profile, verify_optimal
 
     case = load_case(args.config)
     system = case.target(args.target)
@@ -365,7 +366,7 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
         "print_level": 0 if args.json else 5,
     }
     if args.structured:
-        from planning.structured import optimize_structured
+        from hoistcable.planning.structured import optimize_structured
 
         result = optimize_structured(system, **common)
     else:
@@ -380,8 +381,8 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
     if args.output:
         result.profile.save(args.output, force=args.force)
     if args.plot:
-        from analysis.plots import plot_profiles, save_figure
-        from planning.quintic import quintic_for
+        from hoistcable.analysis.plots import plot_profiles, save_figure
+        from hoistcable.planning.quintic import quintic_for
 
         fig = plot_profiles(
             {"optimal": result.profile, "quintic": quintic_for(system.elevator)},
@@ -407,7 +408,7 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
 
 
 def _cmd_tradeoff(args: argparse.Namespace) -> int:
-    from analysis.tradeoff import plot_tradeoff, tradeoff
+    from hoistcable.analysis.tradeoff import plot_tradeoff, tradeoff
 
     case = load_case(args.config)
     if args.plot:
@@ -421,7 +422,7 @@ def _cmd_tradeoff(args: argparse.Namespace) -> int:
         progress=_progress,
     )
     if args.plot:
-        from analysis.plots import save_figure
+        from hoistcable.analysis.plots import save_figure
 
         save_figure(plot_tradeoff(points), args.plot, force=args.force)
     if args.json:
@@ -437,8 +438,8 @@ def _cmd_tradeoff(args: argparse.Namespace) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from analysis.sweep import run_sweep
-    from analysis.sweep_spec import load_spec
+    from hoistcable.analysis.sweep import run_sweep
+    from hoistcable.analysis.sweep_spec import load_spec
 
     spec = load_spec(args.spec)
     if args.workers is not None and args.scheduler is not None:
@@ -470,8 +471,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _cmd_sway(args: argparse.Namespace) -> int:
-    from analysis.sway_study import format_sway, plot_sway, sway_study
-    from symbolic.building import load_building, narrow_band_sway
+    from hoistcable.analysis.sway_study import format_sway, plot_sway, sway_study
+    from hoistcable.symbolic.building import load_building, narrow_band_sway
 
     if args.plot:
         check_writable(args.plot, force=args.force)
@@ -497,7 +498,7 @@ def _cmd_sway(args: argparse.Namespace) -> int:
         frequencies=args.frequencies,
     )
     if args.plot:
-        from analysis.plots import save_figure
+        from hoistcable.analysis.plots import save_figure
 
         save_figure(plot_sway(study), args.plot, force=args.force)
     print(json.dumps(study.summary(), indent=2) if args.json else format_sway(study))
@@ -514,6 +515,7 @@ def _parser() -> argparse.ArgumentParser:
         description="Hoist-cable vibration, scaled-model design and movement planning "
         "(Zhu & Teppo, J. Sound Vib. 2003).",
     )
+    parser.add_argument("--version", action="version", version=f"hoistcable {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     def command(
@@ -731,7 +733,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--force", action="store_true", help="replace an existing report folder")
 
-    from planning.optimal import COMFORT
+    from hoistcable.planning.optimal import COMFORT
 
     p = command("optimize", "a vibration-optimal profile (CasADi + IPOPT)", _cmd_optimize)
     p.add_argument("--target", choices=TARGETS, default="prototype")
@@ -837,7 +839,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", metavar="FILE.png", help="draw the front")
     p.add_argument("--force", action="store_true", help="replace an existing plot")
 
-    from planning.drive_formats import DRIVE_FORMATS, GALIL_SAMPLE_S, INTERPOLATIONS
+    from hoistcable.planning.drive_formats import DRIVE_FORMATS, GALIL_SAMPLE_S, INTERPOLATIONS
 
     p = command(
         "servo-table",
@@ -881,8 +883,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("-o", "--output", required=True, metavar="FILE")
 
-    from analysis.sway_study import DEFAULT_BAND, DEFAULT_CLEARANCE_M, DEFAULT_MODES
-    from symbolic.building import MODE_SHAPES
+    from hoistcable.analysis.sway_study import DEFAULT_BAND, DEFAULT_CLEARANCE_M, DEFAULT_MODES
+    from hoistcable.symbolic.building import MODE_SHAPES
 
     p = command(
         "sway",
@@ -1003,7 +1005,3 @@ def main(argv: Sequence[str] | None = None) -> int:
                 "in your input; HOISTCABLE_TRACEBACK=1 shows where)",
                 1,
             )
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -9,13 +9,13 @@ from typing import Any
 
 import numpy as np
 
-from planning.catalog import named_profile
-from planning.limits import check_count, check_instance, check_positive
-from planning.motion import car_motion
-from planning.profile import PiecewiseProfile
-from symbolic.parameters import Case
-from symbolic.scaling import Similarity
-from symbolic.simulation import SimulationResult, simulate
+from hoistcable.planning.catalog import named_profile
+from hoistcable.planning.limits import check_count, check_instance, check_positive
+from hoistcable.planning.motion import car_motion
+from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.symbolic.parameters import Case
+from hoistcable.symbolic.scaling import Similarity
+from hoistcable.symbolic.simulation import SimulationResult, simulate
 
 __all__ = [
     "Comparison",

@@ -9,9 +9,9 @@ from typing import Any
 
 import numpy as np
 
-from analysis.comparison import compare_model_with_prototype
-from analysis.fanout import fan_out_values
-from symbolic.parameters import Case
+from hoistcable.analysis.comparison import compare_model_with_prototype
+from hoistcable.analysis.fanout import fan_out_values
+from hoistcable.symbolic.parameters import Case
 
 __all__ = ["DEFAULT_MODES", "convergence_study", "format_convergence"]
 

@@ -8,20 +8,25 @@ from __future__ import annotations
 from dataclasses import asdict
 from typing import Any
 
-from analysis.comparison import simulate_prototype
-from analysis.design_checks import ModelDesign, check_design, design_from_case_model, model_system
-from analysis.design_search import (
+from hoistcable.analysis.comparison import simulate_prototype
+from hoistcable.analysis.design_checks import (
+    ModelDesign,
+    check_design,
+    design_from_case_model,
+    model_system,
+)
+from hoistcable.analysis.design_search import (
     DesignChoice,
     mismatch_study,
     not_runnable,
     optimize_design,
     predicted_error_percent,
 )
-from symbolic.config import paper_lab
-from symbolic.lab import Lab
-from symbolic.parameters import Case, Elevator
-from symbolic.pigroups import characteristic_pi_groups, compare_pi_groups
-from symbolic.scaling import Similarity, fully_scaled_model, practical_model
+from hoistcable.symbolic.config import paper_lab
+from hoistcable.symbolic.lab import Lab
+from hoistcable.symbolic.parameters import Case, Elevator
+from hoistcable.symbolic.pigroups import characteristic_pi_groups, compare_pi_groups
+from hoistcable.symbolic.scaling import Similarity, fully_scaled_model, practical_model
 
 __all__ = [
     "design_summary",

@@ -16,14 +16,14 @@ from typing import Any
 
 import numpy as np
 
-from planning.profile import PiecewiseProfile
-from planning.quintic import quintic_for
-from planning.scaled import scale_profile
-from symbolic.errors import ParameterError
-from symbolic.lab import Lab, Material, Motor
-from symbolic.parameters import Band, Case, Disturbance, Drive, Elevator, System
-from symbolic.scaling import Similarity
-from symbolic.tension import BandLoopTensions
+from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.planning.quintic import quintic_for
+from hoistcable.planning.scaled import scale_profile
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.lab import Lab, Material, Motor
+from hoistcable.symbolic.parameters import Band, Case, Disturbance, Drive, Elevator, System
+from hoistcable.symbolic.scaling import Similarity
+from hoistcable.symbolic.tension import BandLoopTensions
 
 __all__ = [
     "CHECKS",

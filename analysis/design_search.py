@@ -18,14 +18,20 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-from analysis.comparison import compare_with_prototype_result, simulate_prototype
-from analysis.design_checks import Check, ModelDesign, check_design, design_profile, model_system
-from symbolic.errors import ParameterError
-from symbolic.lab import Lab
-from symbolic.parameters import Band, Case, Drive, Elevator, System
-from symbolic.pigroups import characteristic_pi_groups, compare_pi_groups
-from symbolic.scaling import practical_design
-from symbolic.simulation import SimulationResult
+from hoistcable.analysis.comparison import compare_with_prototype_result, simulate_prototype
+from hoistcable.analysis.design_checks import (
+    Check,
+    ModelDesign,
+    check_design,
+    design_profile,
+    model_system,
+)
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.lab import Lab
+from hoistcable.symbolic.parameters import Band, Case, Drive, Elevator, System
+from hoistcable.symbolic.pigroups import characteristic_pi_groups, compare_pi_groups
+from hoistcable.symbolic.scaling import practical_design
+from hoistcable.symbolic.simulation import SimulationResult
 
 __all__ = [
     "DesignChoice",

@@ -25,7 +25,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
-from symbolic.errors import ParameterError
+from hoistcable.symbolic.errors import ParameterError
 
 __all__ = [
     "ONE_THREAD",

@@ -4,9 +4,13 @@ from __future__ import annotations
 
 from typing import Any
 
-from symbolic.checks import check_count, check_instance, check_positive
-from symbolic.frequencies import fixed_beam_frequencies, pinned_beam_frequencies, string_frequencies
-from symbolic.parameters import System
+from hoistcable.symbolic.checks import check_count, check_instance, check_positive
+from hoistcable.symbolic.frequencies import (
+    fixed_beam_frequencies,
+    pinned_beam_frequencies,
+    string_frequencies,
+)
+from hoistcable.symbolic.parameters import System
 
 __all__ = ["format_frequencies", "frequency_table"]
 
@@ -47,7 +51,7 @@ def frequency_table(
         "percent_difference": (100 * (beam - string) / beam).tolist(),
     }
     if basis is not None:
-        from symbolic.cable import CableModel
+        from hoistcable.symbolic.cable import CableModel
 
         model = CableModel(system, max(basis_modes, modes), basis)
         galerkin = model.frozen_frequencies_Hz(l, tension_N=T)[:modes]

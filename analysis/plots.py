@@ -12,9 +12,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from planning.limits import check_instance
-from planning.profile import PiecewiseProfile
-from symbolic.files import check_writable, write_bytes_atomic
+from hoistcable.planning.limits import check_instance
+from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.symbolic.files import check_writable, write_bytes_atomic
 
 __all__ = ["plot_comparison", "plot_profiles", "plot_simulation", "plot_tensions", "save_figure"]
 
@@ -77,7 +77,7 @@ def plot_tensions(studies: Mapping[str, object]) -> plt.Figure:
 def plot_comparison(comparison) -> plt.Figure:
     """Fig. 6: the prototype's particle displacement, velocity and energy (solid) and the
     model's prediction at prototype scale (dashed)."""
-    from analysis.comparison import Comparison
+    from hoistcable.analysis.comparison import Comparison
 
     check_instance("comparison", comparison, Comparison)
     p, m = comparison.prototype, comparison.predicted

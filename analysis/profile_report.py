@@ -6,12 +6,12 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from planning.catalog import named_profile
-from planning.metrics import ride_metrics
-from planning.profile import PiecewiseProfile
-from symbolic import strict_json
-from symbolic.parameters import Case
-from symbolic.scaling import Similarity
+from hoistcable.planning.catalog import named_profile
+from hoistcable.planning.metrics import ride_metrics
+from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.symbolic import strict_json
+from hoistcable.symbolic.parameters import Case
+from hoistcable.symbolic.scaling import Similarity
 
 __all__ = [
     "COMFORT_JERK_M_S3",

@@ -14,29 +14,29 @@ from typing import Any
 
 import numpy as np
 
-from analysis.comparison import compare_model_with_prototype
-from analysis.convergence import convergence_study
-from analysis.design import DESIGN_LABELS, design_summary, optimization_summary
-from analysis.frequency_table import frequency_table
-from analysis.plots import plot_comparison, plot_profiles, plot_tensions, save_figure
-from analysis.profile_report import COMFORT_JERK_M_S3
-from analysis.reproduction import build_table
-from analysis.tension_study import tension_study
-from analysis.tradeoff import plot_tradeoff, tradeoff
-from planning.catalog import named_profile
-from planning.drive_formats import write_drive_tables
-from planning.metrics import ride_metrics
-from planning.optimal import optimize_profile
-from planning.profile import PiecewiseProfile
-from planning.quintic import PAPER_BETA, quintic_for
-from planning.ruckig_trajectory import plan_ruckig
-from planning.scaled import scale_profile, table6_similarity
-from planning.servo import pvt_table, servo_table, write_servo_table
-from symbolic import strict_json
-from symbolic.export import write_export
-from symbolic.files import write_folder_atomic
-from symbolic.lab import Lab
-from symbolic.parameters import Case
+from hoistcable.analysis.comparison import compare_model_with_prototype
+from hoistcable.analysis.convergence import convergence_study
+from hoistcable.analysis.design import DESIGN_LABELS, design_summary, optimization_summary
+from hoistcable.analysis.frequency_table import frequency_table
+from hoistcable.analysis.plots import plot_comparison, plot_profiles, plot_tensions, save_figure
+from hoistcable.analysis.profile_report import COMFORT_JERK_M_S3
+from hoistcable.analysis.reproduction import build_table
+from hoistcable.analysis.tension_study import tension_study
+from hoistcable.analysis.tradeoff import plot_tradeoff, tradeoff
+from hoistcable.planning.catalog import named_profile
+from hoistcable.planning.drive_formats import write_drive_tables
+from hoistcable.planning.metrics import ride_metrics
+from hoistcable.planning.optimal import optimize_profile
+from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.planning.quintic import PAPER_BETA, quintic_for
+from hoistcable.planning.ruckig_trajectory import plan_ruckig
+from hoistcable.planning.scaled import scale_profile, table6_similarity
+from hoistcable.planning.servo import pvt_table, servo_table, write_servo_table
+from hoistcable.symbolic import strict_json
+from hoistcable.symbolic.export import write_export
+from hoistcable.symbolic.files import write_folder_atomic
+from hoistcable.symbolic.lab import Lab
+from hoistcable.symbolic.parameters import Case
 
 __all__ = ["ReportSettings", "build_report"]
 

@@ -14,7 +14,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from decimal import Decimal
 
-from symbolic.parameters import Case
+from hoistcable.symbolic.parameters import Case
 
 __all__ = [
     "Row",
@@ -101,7 +101,7 @@ def register(section: Callable[[], Iterable[Row]]) -> Callable[[], Iterable[Row]
 
 def all_rows() -> list[Row]:
     """Every registered row, in the order of the paper."""
-    import analysis.reproduction_rows  # noqa: F401  (registers the rows)
+    import hoistcable.analysis.reproduction_rows  # noqa: F401  (registers the rows)
 
     return [row for section in _SECTIONS for row in section()]
 

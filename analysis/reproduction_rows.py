@@ -9,19 +9,23 @@ from collections.abc import Callable, Iterator
 
 import numpy as np
 
-from analysis.comparison import compare_model_with_prototype
-from analysis.frequency_table import frequency_table
-from analysis.reproduction import Row, printed_tolerance, register
-from analysis.tension_study import tension_study
-from planning.catalog import named_profile
-from planning.profile import PiecewiseProfile
-from planning.quintic import quintic_for
-from planning.scaled import TABLE6_EFFECTIVE_PULLEY_DIAMETER_M, model_profile, table6_similarity
-from symbolic.errors import ParameterError
-from symbolic.parameters import Band, Case, Drive, Elevator
-from symbolic.pigroups import pi7, pi8, pi9
-from symbolic.scaling import fully_scaled_model, practical_model
-from symbolic.tension import BandLoopTensions
+from hoistcable.analysis.comparison import compare_model_with_prototype
+from hoistcable.analysis.frequency_table import frequency_table
+from hoistcable.analysis.reproduction import Row, printed_tolerance, register
+from hoistcable.analysis.tension_study import tension_study
+from hoistcable.planning.catalog import named_profile
+from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.planning.quintic import quintic_for
+from hoistcable.planning.scaled import (
+    TABLE6_EFFECTIVE_PULLEY_DIAMETER_M,
+    model_profile,
+    table6_similarity,
+)
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.parameters import Band, Case, Drive, Elevator
+from hoistcable.symbolic.pigroups import pi7, pi8, pi9
+from hoistcable.symbolic.scaling import fully_scaled_model, practical_model
+from hoistcable.symbolic.tension import BandLoopTensions
 
 
 def _drive(case: Case) -> Drive:

@@ -14,12 +14,12 @@ from pathlib import Path
 
 import numpy as np
 
-from symbolic.building import Building, Harmonics, harmonic_sway, read_record
-from symbolic.cable import CableModel
-from symbolic.errors import ParameterError
-from symbolic.parameters import Case
-from symbolic.scaling import Similarity
-from symbolic.sway import FloorResponse, RopeSway, floor_response
+from hoistcable.symbolic.building import Building, Harmonics, harmonic_sway, read_record
+from hoistcable.symbolic.cable import CableModel
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.parameters import Case
+from hoistcable.symbolic.scaling import Similarity
+from hoistcable.symbolic.sway import FloorResponse, RopeSway, floor_response
 
 __all__ = [
     "SwayStudy",

@@ -20,10 +20,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from analysis.fanout import Outcome, fan_out
-from analysis.sweep_spec import PROFILE_KINDS, STUDIES, Point, SweepSpec, plan_profile
-from symbolic.errors import ParameterError
-from symbolic.files import write_text_atomic
+from hoistcable.analysis.fanout import Outcome, fan_out
+from hoistcable.analysis.sweep_spec import PROFILE_KINDS, STUDIES, Point, SweepSpec, plan_profile
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.files import write_text_atomic
 
 __all__ = ["RECORDS", "SweepSummary", "run_point", "run_sweep", "sweep_table"]
 
@@ -36,9 +36,9 @@ def run_point(task: Mapping[str, Any]) -> dict[str, Any]:
     """Compute one point on the worker: build its case from the plain-data table, plan its
     profile (an IPOPT solve for ``optimal``), simulate it with CVODES and read the
     studies off the response. Everything CasADi needs is built here, in this process."""
-    from planning.motion import car_motion
-    from symbolic.config import case_from_mapping
-    from symbolic.simulation import simulate
+    from hoistcable.planning.motion import car_motion
+    from hoistcable.symbolic.config import case_from_mapping
+    from hoistcable.symbolic.simulation import simulate
 
     case = case_from_mapping(task["case"], name=task.get("name", "sweep"))
     system = case.target(task["target"])
@@ -47,7 +47,7 @@ def run_point(task: Mapping[str, Any]) -> dict[str, Any]:
     if PROFILE_KINDS[params["kind"]].planned_in_check:
         profile = plan_profile(case, task["target"], params)
     else:
-        from planning.optimal import optimize_profile
+        from hoistcable.planning.optimal import optimize_profile
 
         result = optimize_profile(
             system,
@@ -250,7 +250,7 @@ class SweepSummary:
 
 
 def _finish(directory: Path, spec: SweepSpec, interrupted: bool, computed: int, reused: int):
-    from analysis.plots import save_figure
+    from hoistcable.analysis.plots import save_figure
 
     records = _read_records(directory / RECORDS)
     rows = sweep_table(spec, records)

@@ -51,13 +51,13 @@ from typing import Any
 
 import numpy as np
 
-from planning.catalog import TARGETS, named_profile
-from planning.limits import check_positive, check_range
-from planning.optimal import OBJECTIVES
-from planning.scaled import MODEL_VARIANTS
-from symbolic.config import case_from_mapping, read_toml
-from symbolic.errors import ParameterError
-from symbolic.parameters import Case
+from hoistcable.planning.catalog import TARGETS, named_profile
+from hoistcable.planning.limits import check_positive, check_range
+from hoistcable.planning.optimal import OBJECTIVES
+from hoistcable.planning.scaled import MODEL_VARIANTS
+from hoistcable.symbolic.config import case_from_mapping, read_toml
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.parameters import Case
 
 __all__ = [
     "PROFILE_KINDS",

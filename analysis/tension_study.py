@@ -8,11 +8,15 @@ from typing import Any
 
 import numpy as np
 
-from planning.feasibility import check_trip_tension
-from planning.limits import check_count, check_positive
-from planning.profile import PiecewiseProfile
-from symbolic.parameters import System
-from symbolic.tension import BandLoopTensions, friction_coefficient_for_no_slip, prototype_tensions
+from hoistcable.planning.feasibility import check_trip_tension
+from hoistcable.planning.limits import check_count, check_positive
+from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.symbolic.parameters import System
+from hoistcable.symbolic.tension import (
+    BandLoopTensions,
+    friction_coefficient_for_no_slip,
+    prototype_tensions,
+)
 
 __all__ = ["TensionStudy", "tension_study"]
 

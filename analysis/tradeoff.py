@@ -9,20 +9,20 @@ from typing import Any
 
 import numpy as np
 
-from analysis.fanout import fan_out_values
-from planning.limits import check_count, check_instance, check_positive, check_range
-from planning.optimal import OptimizationError, optimize_profile
-from planning.profile import PiecewiseProfile
-from planning.quintic import quintic_for
-from planning.ruckig_trajectory import plan_ruckig
-from symbolic.parameters import System
+from hoistcable.analysis.fanout import fan_out_values
+from hoistcable.planning.limits import check_count, check_instance, check_positive, check_range
+from hoistcable.planning.optimal import OptimizationError, optimize_profile
+from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.planning.quintic import quintic_for
+from hoistcable.planning.ruckig_trajectory import plan_ruckig
+from hoistcable.symbolic.parameters import System
 
 __all__ = ["plot_tradeoff", "tradeoff"]
 
 
 def _energy_at_arrival(system: System, profile: PiecewiseProfile, modes: int) -> float:
-    from planning.motion import car_motion
-    from symbolic.simulation import simulate
+    from hoistcable.planning.motion import car_motion
+    from hoistcable.symbolic.simulation import simulate
 
     r = simulate(
         system,

@@ -37,9 +37,9 @@ from collections import Counter
 from collections.abc import Callable
 from pathlib import Path
 
-import symbolic.files as files
-from analysis.cli import _parser, main
-from symbolic.errors import ParameterError
+import hoistcable.symbolic.files as files
+from hoistcable.analysis.cli import _parser, main
+from hoistcable.symbolic.errors import ParameterError
 
 OLD = "old content\n"
 KINDS = {
@@ -321,8 +321,8 @@ def argument_cases(c: Campaign) -> None:
 
 
 def _profile_dict() -> dict:
-    from planning.catalog import named_profile
-    from symbolic.config import paper_case
+    from hoistcable.planning.catalog import named_profile
+    from hoistcable.symbolic.config import paper_case
 
     return named_profile(paper_case(), "ruckig", "prototype").to_dict()
 
@@ -643,7 +643,7 @@ def file_mode_cases(c: Campaign) -> None:
         )
 
     def folder_mode() -> Outcome:
-        from symbolic.files import write_folder_atomic
+        from hoistcable.symbolic.files import write_folder_atomic
 
         old = os.umask(0o022)
         try:
@@ -695,21 +695,21 @@ def json_cases(c: Campaign) -> None:
 
 
 def api_cases(c: Campaign) -> None:
-    from analysis.comparison import compare_model_with_prototype
-    from analysis.frequency_table import frequency_table
-    from analysis.plots import save_figure
-    from analysis.tension_study import tension_study
-    from planning.catalog import named_profile
-    from planning.motion import car_motion
-    from planning.profile import PiecewiseProfile
-    from planning.quintic import quintic_for
-    from planning.ruckig_trajectory import plan_ruckig
-    from planning.scaled import model_profile, scale_profile, table6_similarity
-    from planning.servo import pvt_table, servo_table, write_servo_table
-    from symbolic import Band, paper_case
-    from symbolic.pigroups import characteristic_pi_groups, compare_pi_groups
-    from symbolic.scaling import Similarity, fully_scaled_design, practical_design
-    from symbolic.simulation import simulate
+    from hoistcable.analysis.comparison import compare_model_with_prototype
+    from hoistcable.analysis.frequency_table import frequency_table
+    from hoistcable.analysis.plots import save_figure
+    from hoistcable.analysis.tension_study import tension_study
+    from hoistcable.planning.catalog import named_profile
+    from hoistcable.planning.motion import car_motion
+    from hoistcable.planning.profile import PiecewiseProfile
+    from hoistcable.planning.quintic import quintic_for
+    from hoistcable.planning.ruckig_trajectory import plan_ruckig
+    from hoistcable.planning.scaled import model_profile, scale_profile, table6_similarity
+    from hoistcable.planning.servo import pvt_table, servo_table, write_servo_table
+    from hoistcable.symbolic import Band, paper_case
+    from hoistcable.symbolic.pigroups import characteristic_pi_groups, compare_pi_groups
+    from hoistcable.symbolic.scaling import Similarity, fully_scaled_design, practical_design
+    from hoistcable.symbolic.simulation import simulate
 
     case = paper_case()
     p = named_profile(case)
@@ -826,10 +826,10 @@ def api_cases(c: Campaign) -> None:
 
 
 def registry_cases(c: Campaign) -> None:
-    from planning.catalog import KINDS as PROFILE_KINDS
-    from planning.catalog import TARGETS
-    from planning.optimal import OBJECTIVES
-    from planning.scaled import MODEL_VARIANTS
+    from hoistcable.planning.catalog import KINDS as PROFILE_KINDS
+    from hoistcable.planning.catalog import TARGETS
+    from hoistcable.planning.optimal import OBJECTIVES
+    from hoistcable.planning.scaled import MODEL_VARIANTS
 
     def reachable(argv: list[str], dest: str, name: str) -> Callable[[], Outcome]:
         def check() -> Outcome:

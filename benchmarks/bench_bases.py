@@ -16,12 +16,12 @@ import time
 
 import numpy as np
 
-from planning.catalog import named_profile
-from planning.motion import car_motion
-from symbolic import paper_case
-from symbolic.cable import CableModel
-from symbolic.frequencies import fixed_beam_frequencies
-from symbolic.simulation import simulate
+from hoistcable.planning.catalog import named_profile
+from hoistcable.planning.motion import car_motion
+from hoistcable.symbolic import paper_case
+from hoistcable.symbolic.cable import CableModel
+from hoistcable.symbolic.frequencies import fixed_beam_frequencies
+from hoistcable.symbolic.simulation import simulate
 
 SIZES = {
     "clamped": (10, 20, 30, 60, 100),

@@ -15,9 +15,9 @@ import time
 
 import casadi as ca
 
-from planning.optimal import COMFORT, OBJECTIVES, optimize_profile, verify_optimal
-from planning.structured import optimize_structured
-from symbolic.config import paper_case
+from hoistcable.planning.optimal import COMFORT, OBJECTIVES, optimize_profile, verify_optimal
+from hoistcable.planning.structured import optimize_structured
+from hoistcable.symbolic.config import paper_case
 
 
 def main() -> None:

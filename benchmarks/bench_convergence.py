@@ -15,11 +15,11 @@ import platform
 
 import numpy as np
 
-from planning.catalog import named_profile
-from planning.motion import car_motion
-from symbolic import paper_case
-from symbolic.cable import CableModel
-from symbolic.simulation import gauss_step_s, simulate
+from hoistcable.planning.catalog import named_profile
+from hoistcable.planning.motion import car_motion
+from hoistcable.symbolic import paper_case
+from hoistcable.symbolic.cable import CableModel
+from hoistcable.symbolic.simulation import gauss_step_s, simulate
 
 RUNS = (
     ("layered", "gauss", (12, 18, 22, 26, 34)),

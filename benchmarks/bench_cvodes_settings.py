@@ -17,11 +17,11 @@ import time
 import casadi as ca
 import numpy as np
 
-from planning.catalog import named_profile
-from planning.motion import car_motion
-from symbolic.config import paper_case
-from symbolic.scaling import Similarity
-from symbolic.simulation import simulate
+from hoistcable.planning.catalog import named_profile
+from hoistcable.planning.motion import car_motion
+from hoistcable.symbolic.config import paper_case
+from hoistcable.symbolic.scaling import Similarity
+from hoistcable.symbolic.simulation import simulate
 
 SETTINGS = (  # (label, keyword arguments, atol / (rtol max|q(0)|))
     ("adams, functional, native (kept)", {}, 1e-2),

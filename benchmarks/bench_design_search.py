@@ -19,9 +19,9 @@ import time
 import casadi as ca
 import numpy as np
 
-from analysis.comparison import simulate_prototype
-from analysis.design_search import optimize_design
-from symbolic.config import load_case, load_lab
+from hoistcable.analysis.comparison import simulate_prototype
+from hoistcable.analysis.design_search import optimize_design
+from hoistcable.symbolic.config import load_case, load_lab
 
 
 def main() -> None:

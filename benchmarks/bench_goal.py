@@ -18,11 +18,16 @@ import numpy as np
 from bench_simulation import numpy_rhs
 from scipy.integrate import solve_ivp
 
-from planning.catalog import named_profile
-from planning.motion import car_motion
-from symbolic import paper_case
-from symbolic.cable import CableModel
-from symbolic.simulation import gauss_step_s, initial_modal_state, quartic_disturbance, simulate
+from hoistcable.planning.catalog import named_profile
+from hoistcable.planning.motion import car_motion
+from hoistcable.symbolic import paper_case
+from hoistcable.symbolic.cable import CableModel
+from hoistcable.symbolic.simulation import (
+    gauss_step_s,
+    initial_modal_state,
+    quartic_disturbance,
+    simulate,
+)
 
 OURS = {"prototype": 22, "model": 18}
 CLAMPED = {"prototype": 200, "model": 100}  # bench_convergence.py: first n within 1 %

@@ -17,8 +17,8 @@ import time
 
 import casadi as ca
 
-from planning.optimal import optimize_profile, verify_optimal
-from symbolic.config import paper_case
+from hoistcable.planning.optimal import optimize_profile, verify_optimal
+from hoistcable.symbolic.config import paper_case
 
 
 def main() -> None:

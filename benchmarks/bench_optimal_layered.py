@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import argparse
 
-from planning.optimal import optimize_profile, verify_optimal
-from symbolic import paper_case
+from hoistcable.planning.optimal import optimize_profile, verify_optimal
+from hoistcable.symbolic import paper_case
 
 
 def main() -> None:

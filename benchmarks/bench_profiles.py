@@ -16,8 +16,8 @@ import time
 import numpy as np
 import ruckig
 
-from planning.quintic import plan_quintic
-from planning.ruckig_trajectory import plan_ruckig
+from hoistcable.planning.quintic import plan_quintic
+from hoistcable.planning.ruckig_trajectory import plan_ruckig
 
 
 def best_of(fn, repeats: int = 5) -> float:

@@ -20,10 +20,10 @@ import time
 import casadi as ca
 import numpy as np
 
-from symbolic.config import paper_case
-from symbolic.galerkin import modal_ode
-from symbolic.native import coefficients, kernel
-from symbolic.trial_functions import modal_integrals
+from hoistcable.symbolic.config import paper_case
+from hoistcable.symbolic.galerkin import modal_ode
+from hoistcable.symbolic.native import coefficients, kernel
+from hoistcable.symbolic.trial_functions import modal_integrals
 
 
 def per_feval_us(rhs: ca.MX, x: ca.MX, t: ca.MX, x0: np.ndarray, end_s: float) -> tuple[float, int]:

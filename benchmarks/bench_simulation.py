@@ -21,13 +21,13 @@ import casadi as ca
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from planning.catalog import named_profile
-from planning.motion import car_motion
-from symbolic.config import paper_case
-from symbolic.scaling import Similarity
-from symbolic.simulation import initial_modal_state, quartic_disturbance, simulate
-from symbolic.tension import top_of_car_tension
-from symbolic.trial_functions import modal_integrals
+from hoistcable.planning.catalog import named_profile
+from hoistcable.planning.motion import car_motion
+from hoistcable.symbolic.config import paper_case
+from hoistcable.symbolic.scaling import Similarity
+from hoistcable.symbolic.simulation import initial_modal_state, quartic_disturbance, simulate
+from hoistcable.symbolic.tension import top_of_car_tension
+from hoistcable.symbolic.trial_functions import modal_integrals
 
 TARGET_ACCURACY = 1e-6
 
@@ -133,7 +133,7 @@ def main() -> None:
     print(
         f"{'target':10}{'n':>5}  {'method':26}{'rtol':>8}{'time [s]':>10}{'steps':>9}{'energy err':>12}{'speed-up':>10}"
     )
-    from symbolic.galerkin import energy_function
+    from hoistcable.symbolic.galerkin import energy_function
 
     for target in args.targets.split(","):
         system = case.target(target)

@@ -14,11 +14,11 @@ import time
 
 import numpy as np
 
-from analysis.sway_study import resonance_map
-from symbolic import paper_case
-from symbolic.building import harmonic_sway, load_building
-from symbolic.cable import CableModel
-from symbolic.sway import RopeSway, floor_response
+from hoistcable.analysis.sway_study import resonance_map
+from hoistcable.symbolic import paper_case
+from hoistcable.symbolic.building import harmonic_sway, load_building
+from hoistcable.symbolic.cable import CableModel
+from hoistcable.symbolic.sway import RopeSway, floor_response
 
 
 def _best(function, repeats: int = 3) -> float:

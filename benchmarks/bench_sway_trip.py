@@ -16,11 +16,11 @@ import time
 import casadi as ca
 import numpy as np
 
-from planning.catalog import named_profile
-from planning.motion import car_motion
-from symbolic import paper_case
-from symbolic.cable import CableModel
-from symbolic.simulation import simulate
+from hoistcable.planning.catalog import named_profile
+from hoistcable.planning.motion import car_motion
+from hoistcable.symbolic import paper_case
+from hoistcable.symbolic.cable import CableModel
+from hoistcable.symbolic.simulation import simulate
 
 
 def sway(motion: ca.Function, height_m: float, amplitude_m: float) -> ca.Function:

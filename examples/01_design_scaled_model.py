@@ -9,9 +9,9 @@ model height and drive speed to see which pi groups still match the prototype:
 
 import argparse
 
-from symbolic import Band, paper_case
-from symbolic.pigroups import compare_pi_groups
-from symbolic.scaling import Similarity, fully_scaled_design, practical_design
+from hoistcable.symbolic import Band, paper_case
+from hoistcable.symbolic.pigroups import compare_pi_groups
+from hoistcable.symbolic.scaling import Similarity, fully_scaled_design, practical_design
 
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 parser.add_argument("--width-mm", type=float, default=12.7)

@@ -10,9 +10,9 @@ beside it. Usage:
 import sys
 from pathlib import Path
 
-from planning.scaled import model_profile
-from planning.servo import pvt_table, servo_table, write_servo_table
-from symbolic import paper_case
+from hoistcable.planning.scaled import model_profile
+from hoistcable.planning.servo import pvt_table, servo_table, write_servo_table
+from hoistcable.symbolic import paper_case
 
 args = [a for a in sys.argv[1:] if a != "--force"]
 force = "--force" in sys.argv[1:]

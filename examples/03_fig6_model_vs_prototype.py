@@ -9,9 +9,9 @@ and prints the energy error ε of Eq. (64). Usage:
 
 import argparse
 
-from analysis.comparison import compare_model_with_prototype
-from analysis.plots import plot_comparison, save_figure
-from symbolic import paper_case
+from hoistcable.analysis.comparison import compare_model_with_prototype
+from hoistcable.analysis.plots import plot_comparison, save_figure
+from hoistcable.symbolic import paper_case
 
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 parser.add_argument("--modes", type=int, default=30)

@@ -10,10 +10,10 @@ Eq. (51) and writes the model drive's servo table. Usage:
 import argparse
 from pathlib import Path
 
-from planning.optimal import optimize_profile, verify_optimal
-from planning.scaled import scale_profile, table6_similarity
-from planning.servo import servo_table, write_servo_table
-from symbolic import paper_case
+from hoistcable.planning.optimal import optimize_profile, verify_optimal
+from hoistcable.planning.scaled import scale_profile, table6_similarity
+from hoistcable.planning.servo import servo_table, write_servo_table
+from hoistcable.symbolic import paper_case
 
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 parser.add_argument("--modes", type=int, default=30)

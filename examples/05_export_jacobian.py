@@ -14,9 +14,9 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from symbolic import paper_case
-from symbolic.export import THETA_NAMES, theta_of, write_export
-from symbolic.simulation import quartic_disturbance
+from hoistcable.symbolic import paper_case
+from hoistcable.symbolic.export import THETA_NAMES, theta_of, write_export
+from hoistcable.symbolic.simulation import quartic_disturbance
 
 folder = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("export_prototype_n30")
 system = paper_case().prototype

@@ -12,10 +12,10 @@ the drive's own interpolation stays within 1 count of the profile. Usage:
 import argparse
 from pathlib import Path
 
-from planning.drive_formats import write_drive_tables
-from planning.optimal import optimize_profile
-from planning.scaled import model_profile, scale_profile, table6_similarity
-from symbolic import paper_case
+from hoistcable.planning.drive_formats import write_drive_tables
+from hoistcable.planning.optimal import optimize_profile
+from hoistcable.planning.scaled import model_profile, scale_profile, table6_similarity
+from hoistcable.symbolic import paper_case
 
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 parser.add_argument("folder", nargs="?", default=".")

@@ -5,14 +5,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from planning.feasibility import check_profile_fits, check_trip_tension
-from planning.limits import check_instance, check_positive, check_range
-from planning.profile import PiecewiseProfile
-from planning.quintic import PAPER_BETA, quintic_for
-from planning.ruckig_trajectory import plan_ruckig
-from planning.scaled import MODEL_VARIANTS, model_profile
-from symbolic.errors import ParameterError
-from symbolic.parameters import Case
+from hoistcable.planning.feasibility import check_profile_fits, check_trip_tension
+from hoistcable.planning.limits import check_instance, check_positive, check_range
+from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.planning.quintic import PAPER_BETA, quintic_for
+from hoistcable.planning.ruckig_trajectory import plan_ruckig
+from hoistcable.planning.scaled import MODEL_VARIANTS, model_profile
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.parameters import Case
 
 __all__ = ["KINDS", "TARGETS", "named_profile"]
 

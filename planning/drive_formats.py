@@ -49,15 +49,15 @@ from typing import Any
 import numpy as np
 from numpy.polynomial import polynomial as P
 
-from planning.interpolation import (
+from hoistcable.planning.interpolation import (
     DriveInterpolant,
     InterpolationError,
     hermite_interpolant,
     interpolation_error,
 )
-from planning.limits import check_positive, check_range
-from planning.profile import PiecewiseProfile, ProfileError
-from planning.servo import (
+from hoistcable.planning.limits import check_positive, check_range
+from hoistcable.planning.profile import PiecewiseProfile, ProfileError
+from hoistcable.planning.servo import (
     MAX_CYCLE_S,
     MIN_CYCLE_S,
     check_motor_speed,
@@ -67,9 +67,9 @@ from planning.servo import (
     servo_table,
     time_grid,
 )
-from symbolic.errors import ParameterError
-from symbolic.files import write_text_atomic
-from symbolic.parameters import Drive
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.files import write_text_atomic
+from hoistcable.symbolic.parameters import Drive
 
 __all__ = [
     "CSP_CYCLES_S",

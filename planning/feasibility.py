@@ -11,11 +11,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from planning.profile import PiecewiseProfile
-from symbolic.checks import check_instance
-from symbolic.errors import ParameterError
-from symbolic.parameters import System
-from symbolic.tension import check_cable_in_tension
+from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.symbolic.checks import check_instance
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.parameters import System
+from hoistcable.symbolic.tension import check_cable_in_tension
 
 __all__ = ["CONTINUITY_RTOL", "check_profile_fits", "check_trip_tension"]
 

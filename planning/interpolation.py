@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from planning.profile import PiecewiseProfile
+from hoistcable.planning.profile import PiecewiseProfile
 
 __all__ = ["DriveInterpolant", "InterpolationError", "hermite_interpolant", "interpolation_error"]
 

@@ -3,6 +3,6 @@ themselves live in :mod:`symbolic.checks`, shared with the physics layer)."""
 
 from __future__ import annotations
 
-from symbolic.checks import check_count, check_instance, check_positive, check_range
+from hoistcable.symbolic.checks import check_count, check_instance, check_positive, check_range
 
 __all__ = ["check_count", "check_instance", "check_positive", "check_range"]

@@ -42,7 +42,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from numpy.polynomial import polynomial as P
 
-from planning.profile import PiecewiseProfile, _derivative
+from hoistcable.planning.profile import PiecewiseProfile, _derivative
 
 __all__ = [
     "RideMetrics",

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import casadi as ca
 
-from planning.limits import check_instance, check_positive
-from planning.profile import PiecewiseProfile
-from symbolic.errors import ParameterError
+from hoistcable.planning.limits import check_instance, check_positive
+from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.symbolic.errors import ParameterError
 
 __all__ = ["car_motion"]
 

@@ -41,13 +41,13 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from planning.limits import check_positive
-from planning.profile import PiecewiseProfile, ProfileError
-from planning.quintic import quintic_for
-from symbolic.cable import CableModel
-from symbolic.compiled import compiled
-from symbolic.parameters import System
-from symbolic.simulation import gauss_step_s, quartic_disturbance
+from hoistcable.planning.limits import check_positive
+from hoistcable.planning.profile import PiecewiseProfile, ProfileError
+from hoistcable.planning.quintic import quintic_for
+from hoistcable.symbolic.cable import CableModel
+from hoistcable.symbolic.compiled import compiled
+from hoistcable.symbolic.parameters import System
+from hoistcable.symbolic.simulation import gauss_step_s, quartic_disturbance
 
 __all__ = [
     "COMFORT",
@@ -635,9 +635,9 @@ def verify_optimal(
     the re-simulation (the gain at more modes is the one to trust), and the ride quality
     (ISO 18738-1, :func:`planning.metrics.ride_quality`) of both.
     """
-    from planning.metrics import ride_quality
-    from planning.motion import car_motion
-    from symbolic.simulation import simulate
+    from hoistcable.planning.metrics import ride_quality
+    from hoistcable.planning.motion import car_motion
+    from hoistcable.symbolic.simulation import simulate
 
     e = system.elevator
     modes = 2 * result.modes if modes is None else modes

@@ -23,9 +23,9 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from symbolic import strict_json
-from symbolic.errors import HoistcableError, ParameterError
-from symbolic.files import write_text_atomic
+from hoistcable.symbolic import strict_json
+from hoistcable.symbolic.errors import HoistcableError, ParameterError
+from hoistcable.symbolic.files import write_text_atomic
 
 __all__ = ["FORMAT", "PiecewiseProfile", "ProfileError", "ProfileFileError", "ProfileSamples"]
 

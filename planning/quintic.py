@@ -12,9 +12,9 @@ import math
 
 import numpy as np
 
-from planning.limits import check_instance, check_positive, check_range
-from planning.profile import PiecewiseProfile, ProfileError
-from symbolic.parameters import Elevator
+from hoistcable.planning.limits import check_instance, check_positive, check_range
+from hoistcable.planning.profile import PiecewiseProfile, ProfileError
+from hoistcable.symbolic.parameters import Elevator
 
 __all__ = ["PAPER_BETA", "plan_quintic", "quintic_for", "quintic_peak_jerk"]
 

@@ -7,10 +7,10 @@ from __future__ import annotations
 import numpy as np
 import ruckig
 
-from planning.limits import check_positive
-from planning.profile import PiecewiseProfile, ProfileError
-from planning.servo import MIN_CYCLE_S
-from symbolic.parameters import Elevator
+from hoistcable.planning.limits import check_positive
+from hoistcable.planning.profile import PiecewiseProfile, ProfileError
+from hoistcable.planning.servo import MIN_CYCLE_S
+from hoistcable.symbolic.parameters import Elevator
 
 __all__ = ["MIN_JERK_PHASE_S", "plan_ruckig", "ruckig_for"]
 

@@ -17,12 +17,12 @@ import dataclasses
 
 import numpy as np
 
-from planning.limits import check_instance, check_range
-from planning.profile import PiecewiseProfile
-from planning.quintic import PAPER_BETA, quintic_for
-from symbolic.errors import ParameterError
-from symbolic.parameters import Case, Elevator
-from symbolic.scaling import Similarity, practical_model
+from hoistcable.planning.limits import check_instance, check_range
+from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.planning.quintic import PAPER_BETA, quintic_for
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.parameters import Case, Elevator
+from hoistcable.symbolic.scaling import Similarity, practical_model
 
 __all__ = [
     "MODEL_VARIANTS",

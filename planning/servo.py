@@ -12,12 +12,12 @@ from typing import Any
 
 import numpy as np
 
-from planning.interpolation import hermite_interpolant, interpolation_error
-from planning.limits import check_instance, check_range
-from planning.profile import PiecewiseProfile, ProfileError
-from symbolic.errors import ParameterError
-from symbolic.files import write_text_atomic
-from symbolic.parameters import Drive
+from hoistcable.planning.interpolation import hermite_interpolant, interpolation_error
+from hoistcable.planning.limits import check_instance, check_range
+from hoistcable.planning.profile import PiecewiseProfile, ProfileError
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.files import write_text_atomic
+from hoistcable.symbolic.parameters import Drive
 
 __all__ = [
     "MAX_CYCLE_S",

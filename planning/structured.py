@@ -31,8 +31,8 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from planning.metrics import ride_quality
-from planning.optimal import (
+from hoistcable.planning.metrics import ride_quality
+from hoistcable.planning.optimal import (
     OptimalResult,
     OptimizationError,
     _checked_inputs,
@@ -43,11 +43,11 @@ from planning.optimal import (
     _substeps,
     _taylor,
 )
-from planning.profile import PiecewiseProfile
-from planning.quintic import quintic_for
-from symbolic.cable import CableModel
-from symbolic.parameters import System
-from symbolic.simulation import quartic_disturbance
+from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.planning.quintic import quintic_for
+from hoistcable.symbolic.cable import CableModel
+from hoistcable.symbolic.parameters import System
+from hoistcable.symbolic.simulation import quartic_disturbance
 
 __all__ = ["DESIGN_VARIABLES", "optimize_structured"]
 

@@ -31,8 +31,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from symbolic.errors import ParameterError
-from symbolic.trial_functions import clamped_beam_modes, clamped_beam_roots, quadrature_order
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.trial_functions import (
+    clamped_beam_modes,
+    clamped_beam_roots,
+    quadrature_order,
+)
 
 __all__ = [
     "BASES",

@@ -31,8 +31,8 @@ from typing import Any
 
 import numpy as np
 
-from symbolic.errors import ParameterError
-from symbolic.parameters import _Checked, _param
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.parameters import _Checked, _param
 
 __all__ = [
     "DEFAULT_DAMPING_RATIO",
@@ -172,7 +172,7 @@ class Building(_Checked):
 def building_from_mapping(data: Any) -> Building:
     """The ``[building]`` table of a case file as a :class:`Building` (one-line errors with
     the key ``building.NAME``)."""
-    from symbolic.config import build
+    from hoistcable.symbolic.config import build
 
     return build(Building, data, "building.")
 
@@ -181,7 +181,9 @@ def _builtin_building_table() -> dict[str, Any]:
     import tomllib
     from importlib import resources
 
-    text = resources.files("symbolic").joinpath("data", "building.toml").read_text("utf-8")
+    text = (
+        resources.files("hoistcable.symbolic").joinpath("data", "building.toml").read_text("utf-8")
+    )
     return tomllib.loads(text)
 
 
@@ -189,7 +191,7 @@ def load_building(path: str | Path | None = None) -> Building:
     """The building of a case file: its ``[building]`` table (over the built-in paper
     building when the file says ``base = "paper"``), the built-in one when the file has
     none or no file is given (``symbolic/data/building.toml``)."""
-    from symbolic.config import read_toml
+    from hoistcable.symbolic.config import read_toml
 
     builtin = _builtin_building_table()
     if path is None:

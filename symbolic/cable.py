@@ -54,11 +54,11 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from symbolic.bases import BASES, Basis, LayerWidths, make_basis
-from symbolic.errors import ParameterError
-from symbolic.parameters import System
-from symbolic.tension import top_of_car_tension
-from symbolic.trial_functions import ModalIntegrals, integrals_of
+from hoistcable.symbolic.bases import BASES, Basis, LayerWidths, make_basis
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.parameters import System
+from hoistcable.symbolic.tension import top_of_car_tension
+from hoistcable.symbolic.trial_functions import ModalIntegrals, integrals_of
 
 __all__ = [
     "COEFFICIENTS",

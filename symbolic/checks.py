@@ -7,7 +7,7 @@ import math
 import typing
 from typing import Any
 
-from symbolic.errors import ParameterError
+from hoistcable.symbolic.errors import ParameterError
 
 __all__ = ["check_count", "check_instance", "check_positive", "check_range"]
 

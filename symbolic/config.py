@@ -17,9 +17,9 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from symbolic.errors import ParameterError
-from symbolic.lab import Lab, Material, Motor
-from symbolic.parameters import Case, System
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.lab import Lab, Material, Motor
+from hoistcable.symbolic.parameters import Case, System
 
 __all__ = [
     "BUILTIN_CASES",
@@ -39,7 +39,9 @@ OTHER_TABLES = ("building",)
 
 
 def _builtin_table(name: str) -> dict[str, Any]:
-    text = resources.files("symbolic").joinpath("data", f"{name}.toml").read_text("utf-8")
+    text = (
+        resources.files("hoistcable.symbolic").joinpath("data", f"{name}.toml").read_text("utf-8")
+    )
     return tomllib.loads(text)
 
 
@@ -111,7 +113,7 @@ def case_from_mapping(data: Mapping[str, Any], name: str = "user") -> Case:
     if "lab" in data:  # checked here so that every command reports a bad [lab] table
         lab_from_mapping(data.pop("lab"))
     if "building" in data:  # the same for [building], which the sway study reads
-        from symbolic.building import _builtin_building_table, building_from_mapping
+        from hoistcable.symbolic.building import _builtin_building_table, building_from_mapping
 
         table = data["building"]
         if base == "paper" and isinstance(table, Mapping):

@@ -23,9 +23,9 @@ from pathlib import Path
 
 import casadi as ca
 
-from symbolic.cable import CableModel
-from symbolic.files import write_folder_atomic
-from symbolic.parameters import System
+from hoistcable.symbolic.cable import CableModel
+from hoistcable.symbolic.files import write_folder_atomic
+from hoistcable.symbolic.parameters import System
 
 __all__ = ["THETA_NAMES", "export_functions", "theta_of", "write_export"]
 

@@ -17,7 +17,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TypeVar
 
-from symbolic.errors import ParameterError
+from hoistcable.symbolic.errors import ParameterError
 
 __all__ = ["check_writable", "write_bytes_atomic", "write_folder_atomic", "write_text_atomic"]
 

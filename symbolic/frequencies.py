@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from symbolic.errors import ParameterError
-from symbolic.trial_functions import modal_integrals
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.trial_functions import modal_integrals
 
 __all__ = [
     "fixed_beam_frequencies",

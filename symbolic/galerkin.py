@@ -22,7 +22,7 @@ import functools
 
 import casadi as ca
 
-from symbolic.trial_functions import ModalIntegrals, modal_integrals
+from hoistcable.symbolic.trial_functions import ModalIntegrals, modal_integrals
 
 __all__ = [
     "MOTION_INPUTS",

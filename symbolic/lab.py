@@ -11,8 +11,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from symbolic.errors import ParameterError
-from symbolic.parameters import _Checked, _param
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.parameters import _Checked, _param
 
 __all__ = ["Lab", "Material", "Motor"]
 

@@ -24,9 +24,9 @@ import hashlib
 import casadi as ca
 import numpy as np
 
-from symbolic.cable import COEFFICIENTS, CableModel, coefficient_values
-from symbolic.compiled import build_library, generated_c
-from symbolic.trial_functions import modal_integrals
+from hoistcable.symbolic.cable import COEFFICIENTS, CableModel, coefficient_values
+from hoistcable.symbolic.compiled import build_library, generated_c
+from hoistcable.symbolic.trial_functions import modal_integrals
 
 __all__ = ["COEFFICIENT_NAMES", "FLAGS", "cable_rhs", "coefficients", "kernel"]
 

@@ -12,7 +12,7 @@ import math
 from dataclasses import dataclass, field, fields
 from typing import Any
 
-from symbolic.errors import ParameterError
+from hoistcable.symbolic.errors import ParameterError
 
 __all__ = [
     "Band",

@@ -8,8 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from symbolic.checks import check_instance, check_range
-from symbolic.parameters import Elevator, System
+from hoistcable.symbolic.checks import check_instance, check_range
+from hoistcable.symbolic.parameters import Elevator, System
 
 __all__ = [
     "PI_GROUP_MEANINGS",

@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from symbolic.checks import check_instance, check_positive
-from symbolic.errors import ParameterError
-from symbolic.parameters import Case, Elevator, System
+from hoistcable.symbolic.checks import check_instance, check_positive
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.parameters import Case, Elevator, System
 
 ArrayOrFloat = float | np.ndarray
 

@@ -15,13 +15,13 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from symbolic.bases import make_basis
-from symbolic.cable import END_INPUTS, CableModel, initial_state, shift_functions
-from symbolic.checks import check_count, check_instance, check_positive, check_range
-from symbolic.compiled import compiled
-from symbolic.errors import HoistcableError, ParameterError
-from symbolic.native import cable_rhs
-from symbolic.parameters import System
+from hoistcable.symbolic.bases import make_basis
+from hoistcable.symbolic.cable import END_INPUTS, CableModel, initial_state, shift_functions
+from hoistcable.symbolic.checks import check_count, check_instance, check_positive, check_range
+from hoistcable.symbolic.compiled import compiled
+from hoistcable.symbolic.errors import HoistcableError, ParameterError
+from hoistcable.symbolic.native import cable_rhs
+from hoistcable.symbolic.parameters import System
 
 __all__ = [
     "SimulationError",

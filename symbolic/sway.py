@@ -49,9 +49,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from symbolic.building import Building, Harmonics
-from symbolic.cable import COEFFICIENTS, CableModel, shift_functions
-from symbolic.errors import ParameterError
+from hoistcable.symbolic.building import Building, Harmonics
+from hoistcable.symbolic.cable import COEFFICIENTS, CableModel, shift_functions
+from hoistcable.symbolic.errors import ParameterError
 
 __all__ = ["FloorResponse", "RopeSway", "floor_response"]
 

@@ -22,8 +22,8 @@ from typing import Any
 
 import numpy as np
 
-from symbolic.errors import ParameterError
-from symbolic.parameters import BandLoop, Counterweight, Elevator, System
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.parameters import BandLoop, Counterweight, Elevator, System
 
 __all__ = [
     "BandLoopTensions",

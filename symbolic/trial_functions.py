@@ -142,7 +142,7 @@ def modal_integrals(n: int, order: int | None = None) -> ModalIntegrals:
     """The integrals of the n clamped-beam modes by Gauss-Legendre quadrature of ``order``
     points (default :func:`quadrature_order`), computed once per n."""
     if not isinstance(n, int) or isinstance(n, bool) or n < 1:
-        from symbolic.errors import ParameterError
+        from hoistcable.symbolic.errors import ParameterError
 
         raise ParameterError("modes", n, "must be a whole number >= 1")
     order = quadrature_order(n) if order is None else order

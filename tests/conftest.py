@@ -7,6 +7,6 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 
 @pytest.fixture(scope="session")
 def case():
-    from symbolic.config import paper_case
+    from hoistcable.symbolic.config import paper_case
 
     return paper_case()

@@ -20,9 +20,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from analysis.cli import main
-from planning.catalog import named_profile
-from symbolic.config import paper_case
+from hoistcable.analysis.cli import main
+from hoistcable.planning.catalog import named_profile
+from hoistcable.symbolic.config import paper_case
 
 FUZZ = settings(
     max_examples=40,

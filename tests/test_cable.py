@@ -9,12 +9,12 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from symbolic import paper_case
-from symbolic.cable import CableModel
-from symbolic.frequencies import fixed_beam_frequencies
-from symbolic.galerkin import modal_ode
-from symbolic.simulation import simulate
-from symbolic.tension import top_of_car_tension
+from hoistcable.symbolic import paper_case
+from hoistcable.symbolic.cable import CableModel
+from hoistcable.symbolic.frequencies import fixed_beam_frequencies
+from hoistcable.symbolic.galerkin import modal_ode
+from hoistcable.symbolic.simulation import simulate
+from hoistcable.symbolic.tension import top_of_car_tension
 
 CASE = paper_case()
 
@@ -144,9 +144,9 @@ def test_gauss_method_agrees_with_cvodes():
     # two independent integrators of the same 10-mode clamped model on the paper's trip:
     # CVODES Adams at rtol 1e-10 and the fixed-step Gauss method at a tenth of its default
     # step (its error there is below 1e-6 of the amplitude, order 3-4 in h)
-    from planning.catalog import named_profile
-    from planning.motion import car_motion
-    from symbolic.simulation import gauss_step_s
+    from hoistcable.planning.catalog import named_profile
+    from hoistcable.planning.motion import car_motion
+    from hoistcable.symbolic.simulation import gauss_step_s
 
     system = CASE.prototype
     profile = named_profile(CASE, "quintic", "prototype")
@@ -173,7 +173,7 @@ def test_gauss_method_keeps_the_energy_of_the_stiff_layered_model_at_rest():
 
 
 def test_exported_layered_model_is_the_simulators():
-    from symbolic.export import export_functions, theta_of
+    from hoistcable.symbolic.export import export_functions, theta_of
 
     system = CASE.prototype
     model = CableModel(system, 18, "layered")
@@ -331,8 +331,8 @@ def test_string_under_harmonic_end_motion_matches_the_closed_form():
 
 def test_ends_at_rest_give_the_model_without_sway():
     system = CASE.prototype
-    from planning.catalog import named_profile
-    from planning.motion import car_motion
+    from hoistcable.planning.catalog import named_profile
+    from hoistcable.planning.motion import car_motion
 
     profile = named_profile(CASE, "quintic", "prototype")
     motion = car_motion(profile, system.elevator.initial_length_m)
@@ -353,8 +353,8 @@ def test_moving_end_force_agrees_with_the_frequency_domain_sway_model():
     # (symbolic/sway.py). Started on the undamped steady state of the prototype's rope at
     # l = 100 m (gravity and the rope's weight in the tension), the time-domain model must
     # stay on it; the difference is the Gauss method's error at a tenth of its step (6e-9)
-    from symbolic.simulation import gauss_step_s
-    from symbolic.sway import RopeSway
+    from hoistcable.symbolic.simulation import gauss_step_s
+    from hoistcable.symbolic.sway import RopeSway
 
     system = CASE.prototype
     model = CableModel(system, 22, "layered")
@@ -365,7 +365,7 @@ def test_moving_end_force_agrees_with_the_frequency_domain_sway_model():
     root = np.sqrt(length)
 
     def field(xi, coefficients, top):
-        from symbolic.cable import shift_functions
+        from hoistcable.symbolic.cable import shift_functions
 
         return shift_functions(xi) @ np.array([top, ratio * top]) + psi(xi, 0) @ coefficients / root
 
@@ -407,7 +407,7 @@ def test_moving_end_force_agrees_with_the_frequency_domain_sway_model():
 def test_frequencies_command_shows_the_basis_error(capsys):
     import json
 
-    from analysis.cli import main
+    from hoistcable.analysis.cli import main
 
     assert main(["frequencies", "--basis", "layered", "--json"]) == 0
     table = json.loads(capsys.readouterr().out)

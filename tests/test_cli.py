@@ -2,7 +2,7 @@
 
 import json
 
-from analysis.cli import main
+from hoistcable.analysis.cli import main
 
 
 def test_design_json(capsys):

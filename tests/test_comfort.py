@@ -6,8 +6,8 @@ import json
 import numpy as np
 import pytest
 
-from planning.optimal import COMFORT, Comfort, optimize_profile
-from symbolic.errors import ParameterError
+from hoistcable.planning.optimal import COMFORT, Comfort, optimize_profile
+from hoistcable.symbolic.errors import ParameterError
 
 SMALL = {"modes": 4, "intervals": 40}
 
@@ -92,7 +92,7 @@ def test_bad_comfort_bounds():
 
 
 def test_cli_comfort_on_by_default_and_off_for_research(capsys):
-    from analysis.cli import main
+    from hoistcable.analysis.cli import main
 
     args = ["optimize", "--modes", "4", "--intervals", "40", "--check-modes", "8", "--json"]
     assert main([*args, "--no-comfort"]) == 0

@@ -8,18 +8,18 @@ from pathlib import Path
 
 import pytest
 
-from analysis.cli import main
-from analysis.design_checks import (
+from hoistcable.analysis.cli import main
+from hoistcable.analysis.design_checks import (
     CHECKS,
     check_design,
     design_from_case_model,
     design_profile,
     model_system,
 )
-from analysis.design_search import choices
-from symbolic.config import lab_from_mapping, load_case, load_lab, paper_lab
-from symbolic.errors import ParameterError
-from symbolic.scaling import practical_model
+from hoistcable.analysis.design_search import choices
+from hoistcable.symbolic.config import lab_from_mapping, load_case, load_lab, paper_lab
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.scaling import practical_model
 
 TOWER = Path(__file__).resolve().parent.parent / "examples" / "tower_578m.toml"
 
@@ -209,8 +209,8 @@ def test_design_json_has_checks_for_every_design(capsys):
 
 @pytest.mark.parametrize("group", ["Pi7", "Pi8", "Pi9"])
 def test_one_at_a_time_matches_one_group_only(case, group):
-    from analysis.design_search import _matched
-    from symbolic.pigroups import characteristic_pi_groups
+    from hoistcable.analysis.design_search import _matched
+    from hoistcable.symbolic.pigroups import characteristic_pi_groups
 
     e = case.model.elevator
     p = characteristic_pi_groups(case.prototype.elevator)

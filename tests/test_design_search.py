@@ -6,12 +6,12 @@ import json
 
 import pytest
 
-from analysis.cli import main
-from analysis.comparison import compare_model_with_prototype, simulate_prototype
-from analysis.design_checks import design_profile, model_system
-from analysis.design_search import DesignChoice, optimize_design, predicted_error_percent
-from symbolic.config import lab_from_mapping, paper_lab
-from symbolic.scaling import fully_scaled_model
+from hoistcable.analysis.cli import main
+from hoistcable.analysis.comparison import compare_model_with_prototype, simulate_prototype
+from hoistcable.analysis.design_checks import design_profile, model_system
+from hoistcable.analysis.design_search import DesignChoice, optimize_design, predicted_error_percent
+from hoistcable.symbolic.config import lab_from_mapping, paper_lab
+from hoistcable.symbolic.scaling import fully_scaled_model
 
 
 def small_lab(**lists):

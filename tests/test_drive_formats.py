@@ -9,8 +9,8 @@ import re
 import numpy as np
 import pytest
 
-from analysis.cli import main
-from planning.drive_formats import (
+from hoistcable.analysis.cli import main
+from hoistcable.planning.drive_formats import (
     CSP_CYCLES_S,
     DRIVE_FORMATS,
     DriveFormatError,
@@ -20,12 +20,12 @@ from planning.drive_formats import (
     drive_table,
     write_drive_table,
 )
-from planning.profile import PiecewiseProfile
-from planning.quintic import plan_quintic
-from planning.ruckig_trajectory import plan_ruckig
-from planning.scaled import model_profile
-from symbolic.errors import ParameterError
-from symbolic.parameters import Drive
+from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.planning.quintic import plan_quintic
+from hoistcable.planning.ruckig_trajectory import plan_ruckig
+from hoistcable.planning.scaled import model_profile
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.parameters import Drive
 
 
 def cpm(drive):

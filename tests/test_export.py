@@ -8,10 +8,10 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from analysis.cli import main
-from symbolic.export import export_functions, theta_of, write_export
-from symbolic.galerkin import modal_ode
-from symbolic.tension import top_of_car_tension
+from hoistcable.analysis.cli import main
+from hoistcable.symbolic.export import export_functions, theta_of, write_export
+from hoistcable.symbolic.galerkin import modal_ode
+from hoistcable.symbolic.tension import top_of_car_tension
 
 N = 6
 

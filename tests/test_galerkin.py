@@ -5,8 +5,8 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from symbolic.galerkin import energy_function, modal_ode, system_matrices
-from symbolic.trial_functions import clamped_beam_modes
+from hoistcable.symbolic.galerkin import energy_function, modal_ode, system_matrices
+from hoistcable.symbolic.trial_functions import clamped_beam_modes
 
 N = 8
 ARGS = (2.3, -1.7, 0.4, 150.0, [0.04, 0.012, 9.81, -1.0])  # l, l̇, l̈, T0a, (ρ, EI, g, e)

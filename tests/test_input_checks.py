@@ -10,21 +10,21 @@ from contextlib import redirect_stderr, redirect_stdout
 import numpy as np
 import pytest
 
-from analysis.arguments import MAX_MODES
-from analysis.cli import _parser, main
-from analysis.comparison import compare_model_with_prototype
-from analysis.frequency_table import frequency_table
-from analysis.tension_study import tension_study
-from planning.catalog import KINDS, TARGETS, named_profile
-from planning.feasibility import check_profile_fits
-from planning.motion import car_motion
-from planning.optimal import OBJECTIVES
-from planning.profile import PiecewiseProfile
-from planning.scaled import MODEL_VARIANTS
-from planning.servo import INT32_MAX, servo_table
-from symbolic.errors import ParameterError
-from symbolic.scaling import Similarity
-from symbolic.strict_json import dumps
+from hoistcable.analysis.arguments import MAX_MODES
+from hoistcable.analysis.cli import _parser, main
+from hoistcable.analysis.comparison import compare_model_with_prototype
+from hoistcable.analysis.frequency_table import frequency_table
+from hoistcable.analysis.tension_study import tension_study
+from hoistcable.planning.catalog import KINDS, TARGETS, named_profile
+from hoistcable.planning.feasibility import check_profile_fits
+from hoistcable.planning.motion import car_motion
+from hoistcable.planning.optimal import OBJECTIVES
+from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.planning.scaled import MODEL_VARIANTS
+from hoistcable.planning.servo import INT32_MAX, servo_table
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.scaling import Similarity
+from hoistcable.symbolic.strict_json import dumps
 
 
 def run(argv):

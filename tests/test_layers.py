@@ -1,7 +1,11 @@
-"""The layering symbolic <- planning <- analysis, checked by parsing every import."""
+"""The layering symbolic <- planning <- analysis, checked by parsing every import, and the
+one installed package that holds the layers."""
 
 import ast
 import importlib.metadata
+import subprocess
+import sys
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -14,14 +18,20 @@ FORBIDDEN = {
 }
 
 
+def _layer(module: str) -> str:
+    """The layer (or outside package) of a dotted module name: hoistcable.planning.x -> planning."""
+    parts = module.split(".")
+    return parts[1] if parts[0] == "hoistcable" and len(parts) > 1 else parts[0]
+
+
 def imported_top_names(path: Path) -> set[str]:
     tree = ast.parse(path.read_text("utf-8"))
     names = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
-            names.update(alias.name.split(".")[0] for alias in node.names)
+            names.update(_layer(alias.name) for alias in node.names)
         elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-            names.add(node.module.split(".")[0])
+            names.add(_layer(node.module))
     return names
 
 
@@ -36,11 +46,41 @@ def test_package_imports_follow_the_layers(package):
 
 def test_the_layer_check_sees_a_violation(tmp_path):
     bad = tmp_path / "bad.py"
-    bad.write_text("import numpy\nfrom analysis.cli import main\n")
+    bad.write_text("import numpy\nfrom hoistcable.analysis.cli import main\n")
     assert imported_top_names(bad) & FORBIDDEN["symbolic"] == {"analysis"}
 
 
-def test_generic_package_names_are_ours():
+def test_the_installed_distribution_has_one_top_level_package():
     dists = importlib.metadata.packages_distributions()
-    for package in ("symbolic", "planning", "analysis"):
-        assert set(dists.get(package, [])) == {"hoistcable"}, (package, dists.get(package))
+    assert "hoistcable" in dists.get("hoistcable", [])
+    for package in FORBIDDEN:
+        assert "hoistcable" not in dists.get(package, []), (package, dists.get(package))
+
+
+@pytest.mark.slow
+def test_the_wheel_installs_the_layers_inside_hoistcable(tmp_path):
+    # what `pip install .` puts into an environment: every file of the wheel lies under
+    # hoistcable/ (or its metadata), the three layers and the built-in cases among them
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--quiet",
+            "--no-deps",
+            "-w",
+            str(tmp_path),
+            str(ROOT),
+        ],
+        check=True,
+        capture_output=True,
+    )
+    (wheel,) = tmp_path.glob("hoistcable-*.whl")
+    names = zipfile.ZipFile(wheel).namelist()
+    tops = {name.split("/")[0] for name in names}
+    assert {t for t in tops if not t.endswith((".dist-info", ".data"))} == {"hoistcable"}
+    for layer in FORBIDDEN:
+        assert f"hoistcable/{layer}/__init__.py" in names
+    assert "hoistcable/symbolic/data/prototype.toml" in names
+    assert "hoistcable/__main__.py" in names

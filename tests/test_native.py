@@ -4,13 +4,13 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from planning.catalog import named_profile
-from planning.motion import car_motion
-from symbolic import compiled, native
-from symbolic.galerkin import modal_ode
-from symbolic.simulation import simulate
-from symbolic.tension import top_of_car_tension
-from symbolic.trial_functions import modal_integrals
+from hoistcable.planning.catalog import named_profile
+from hoistcable.planning.motion import car_motion
+from hoistcable.symbolic import compiled, native
+from hoistcable.symbolic.galerkin import modal_ode
+from hoistcable.symbolic.simulation import simulate
+from hoistcable.symbolic.tension import top_of_car_tension
+from hoistcable.symbolic.trial_functions import modal_integrals
 
 STATE = (52.0, -3.1, 0.37, 8123.0)  # l, l̇, l̈, T0a: a prototype moment in the flight
 P = [1.005, 1.39, 9.81, 1.0]

@@ -4,8 +4,8 @@ worse than the warm start, re-simulation with CVODES, clear failure."""
 import numpy as np
 import pytest
 
-from planning.optimal import OptimizationError, optimize_profile, verify_optimal
-from planning.profile import PiecewiseProfile, ProfileError
+from hoistcable.planning.optimal import OptimizationError, optimize_profile, verify_optimal
+from hoistcable.planning.profile import PiecewiseProfile, ProfileError
 
 SMALL = {"modes": 6, "intervals": 40}
 

@@ -10,10 +10,10 @@ from contextlib import redirect_stderr, redirect_stdout
 
 import pytest
 
-import symbolic.files as files
-from analysis.cli import main
-from symbolic.errors import ParameterError
-from symbolic.files import write_folder_atomic, write_text_atomic
+import hoistcable.symbolic.files as files
+from hoistcable.analysis.cli import main
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.files import write_folder_atomic, write_text_atomic
 
 
 def run(argv):

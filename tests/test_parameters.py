@@ -7,9 +7,9 @@ import sys
 
 import pytest
 
-from symbolic.config import _builtin_case_table, case_from_mapping, load_case
-from symbolic.errors import ParameterError
-from symbolic.parameters import Drive, Elevator
+from hoistcable.symbolic.config import _builtin_case_table, case_from_mapping, load_case
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.parameters import Drive, Elevator
 
 
 def paper_table():
@@ -172,7 +172,7 @@ def test_cli_prints_one_line_and_exits_2(tmp_path):
     path = tmp_path / "bad.toml"
     path.write_text('base = "paper"\n[prototype.elevator]\nnominal_tension_N = -5\n')
     run = subprocess.run(
-        [sys.executable, "-m", "analysis.cli", "design", "--config", str(path)],
+        [sys.executable, "-m", "hoistcable", "design", "--config", str(path)],
         capture_output=True,
         text=True,
         check=False,

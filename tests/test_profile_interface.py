@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 import ruckig
 
-from planning.catalog import named_profile
-from planning.profile import PiecewiseProfile, ProfileError
-from planning.quintic import plan_quintic
-from planning.ruckig_trajectory import plan_ruckig
-from symbolic.errors import ParameterError
+from hoistcable.planning.catalog import named_profile
+from hoistcable.planning.profile import PiecewiseProfile, ProfileError
+from hoistcable.planning.quintic import plan_quintic
+from hoistcable.planning.ruckig_trajectory import plan_ruckig
+from hoistcable.symbolic.errors import ParameterError
 
 TIMES = np.linspace(-2.0, 41.0, 997)
 

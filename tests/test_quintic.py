@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from planning.profile import ProfileError
-from planning.quintic import plan_quintic, quintic_peak_jerk
-from symbolic.errors import ParameterError
+from hoistcable.planning.profile import ProfileError
+from hoistcable.planning.quintic import plan_quintic, quintic_peak_jerk
+from hoistcable.symbolic.errors import ParameterError
 
 
 def float_resolution(profile):

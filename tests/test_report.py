@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from analysis.report import ReportSettings, build_report
-from symbolic.errors import ParameterError
+from hoistcable.analysis.report import ReportSettings, build_report
+from hoistcable.symbolic.errors import ParameterError
 
 SMALL = ReportSettings(
     modes=6,

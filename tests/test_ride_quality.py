@@ -5,8 +5,13 @@ import math
 import numpy as np
 import pytest
 
-from planning.metrics import SAMPLE_RATE_HZ, isolating_filter, ride_quality, ride_quality_of_samples
-from planning.quintic import plan_quintic
+from hoistcable.planning.metrics import (
+    SAMPLE_RATE_HZ,
+    isolating_filter,
+    ride_quality,
+    ride_quality_of_samples,
+)
+from hoistcable.planning.quintic import plan_quintic
 
 
 def test_quintic_against_its_closed_form():
@@ -89,7 +94,7 @@ def test_filter_passes_steady_and_halves_power_at_the_corner():
 def test_profile_json_carries_the_ride_quality(capsys):
     import json
 
-    from analysis.cli import main
+    from hoistcable.analysis.cli import main
 
     assert main(["profile", "--json"]) == 0
     rq = json.loads(capsys.readouterr().out)["metrics"]["ride_quality"]

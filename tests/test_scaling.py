@@ -7,8 +7,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from symbolic.pigroups import characteristic_pi_groups, compare_pi_groups, pi3, pi5, pi6
-from symbolic.scaling import QUANTITY_DIMENSIONS, Similarity, fully_scaled_design, practical_design
+from hoistcable.symbolic.pigroups import characteristic_pi_groups, compare_pi_groups, pi3, pi5, pi6
+from hoistcable.symbolic.scaling import (
+    QUANTITY_DIMENSIONS,
+    Similarity,
+    fully_scaled_design,
+    practical_design,
+)
 
 
 def test_fully_scaled_design_matches_every_group(case):
@@ -93,7 +98,7 @@ def test_converters_are_inverse(case, quantity, value, rho, tension):
 
 
 def test_unknown_quantity(case):
-    from symbolic.errors import ParameterError
+    from hoistcable.symbolic.errors import ParameterError
 
     s = Similarity.between(case.prototype, case.model)
     with pytest.raises(ParameterError, match="quantity = 'speed'"):

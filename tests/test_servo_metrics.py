@@ -7,13 +7,13 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from planning.metrics import ride_metrics
-from planning.quintic import plan_quintic
-from planning.ruckig_trajectory import plan_ruckig
-from planning.scaled import model_profile
-from planning.servo import SpeedLimitError, pvt_table, servo_table, write_servo_table
-from symbolic.errors import ParameterError
-from symbolic.parameters import Drive
+from hoistcable.planning.metrics import ride_metrics
+from hoistcable.planning.quintic import plan_quintic
+from hoistcable.planning.ruckig_trajectory import plan_ruckig
+from hoistcable.planning.scaled import model_profile
+from hoistcable.planning.servo import SpeedLimitError, pvt_table, servo_table, write_servo_table
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.parameters import Drive
 
 
 @pytest.mark.parametrize(

@@ -17,7 +17,7 @@ def slow_fsync(fd):
     print("writing", flush=True)
     time.sleep(60)
 os.fsync = slow_fsync
-from analysis.cli import main
+from hoistcable.analysis.cli import main
 sys.exit(main(sys.argv[1:]))
 """
 OLD = '{"old": "content"}\n'
@@ -52,7 +52,7 @@ def test_signal_during_write_keeps_the_old_file(tmp_path, signum, status, word):
 
 def test_closed_stdout_exits_quietly():
     with subprocess.Popen(
-        [sys.executable, "-m", "analysis.cli", "design"],
+        [sys.executable, "-m", "hoistcable", "design"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
     ) as child:

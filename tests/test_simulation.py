@@ -6,13 +6,13 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from analysis.comparison import compare_model_with_prototype, energy_error_percent
-from planning.catalog import named_profile
-from planning.motion import car_motion
-from symbolic.frequencies import fixed_beam_frequencies, galerkin_frequencies
-from symbolic.parameters import Case, Disturbance, System
-from symbolic.scaling import Similarity, fully_scaled_design
-from symbolic.simulation import SimulationError, simulate
+from hoistcable.analysis.comparison import compare_model_with_prototype, energy_error_percent
+from hoistcable.planning.catalog import named_profile
+from hoistcable.planning.motion import car_motion
+from hoistcable.symbolic.frequencies import fixed_beam_frequencies, galerkin_frequencies
+from hoistcable.symbolic.parameters import Case, Disturbance, System
+from hoistcable.symbolic.scaling import Similarity, fully_scaled_design
+from hoistcable.symbolic.simulation import SimulationError, simulate
 
 
 def at_rest(length_m: float) -> ca.Function:
@@ -93,7 +93,7 @@ def test_a_fully_scaled_model_predicts_the_prototype_exactly(case):
     )
     model = System(name="model", elevator=m, disturbance=disturbance)
     scaled = Case(name="fully scaled", prototype=p, model=model)
-    from planning.quintic import quintic_for
+    from hoistcable.planning.quintic import quintic_for
 
     comparison = compare_model_with_prototype(
         scaled,

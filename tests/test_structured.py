@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from planning.optimal import verify_optimal
-from planning.quintic import quintic_for
-from planning.structured import optimize_structured, structured_profile
+from hoistcable.planning.optimal import verify_optimal
+from hoistcable.planning.quintic import quintic_for
+from hoistcable.planning.structured import optimize_structured, structured_profile
 
 
 def test_the_quintic_is_a_design_of_the_family(case):
@@ -59,7 +59,7 @@ def test_with_the_comfort_jerk_limit_it_gains_and_holds_the_limits(case):
 def test_cli_structured(capsys):
     import json
 
-    from analysis.cli import main
+    from hoistcable.analysis.cli import main
 
     args = ["optimize", "--structured", "--modes", "4", "--check-modes", "8", "--json"]
     assert main([*args, "--max-jerk", "1.5"]) == 0

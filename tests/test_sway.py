@@ -9,17 +9,17 @@ import json
 import numpy as np
 import pytest
 
-from analysis.cli import main
-from analysis.sway_study import resonance_map, sway_study
-from symbolic import ParameterError, load_case, paper_case
-from symbolic.building import (
+from hoistcable.analysis.cli import main
+from hoistcable.analysis.sway_study import resonance_map, sway_study
+from hoistcable.symbolic import ParameterError, load_case, paper_case
+from hoistcable.symbolic.building import (
     Harmonics,
     load_building,
     narrow_band_sway,
     read_record,
 )
-from symbolic.cable import CableModel
-from symbolic.sway import RopeSway, floor_response
+from hoistcable.symbolic.cable import CableModel
+from hoistcable.symbolic.sway import RopeSway, floor_response
 
 CASE = paper_case()
 T, L = 7414.0, 100.0  # uniform tension [N] and frozen length [m] of the string cases
@@ -292,7 +292,7 @@ def test_cli_record_plot_and_refusals(tmp_path, capsys):
 
 
 def test_mode_shapes_meet_their_boundary_conditions():
-    from symbolic.building import MODE_SHAPES
+    from hoistcable.symbolic.building import MODE_SHAPES
 
     h = 1e-3
     for name, phi in MODE_SHAPES.items():

@@ -13,12 +13,12 @@ from pathlib import Path
 
 import pytest
 
-from analysis.cli import main
-from analysis.fanout import fan_out
-from analysis.sweep import RECORDS, run_point, run_sweep
-from analysis.sweep_spec import load_spec, spec_from_mapping
-from symbolic.config import case_from_mapping
-from symbolic.errors import ParameterError
+from hoistcable.analysis.cli import main
+from hoistcable.analysis.fanout import fan_out
+from hoistcable.analysis.sweep import RECORDS, run_point, run_sweep
+from hoistcable.analysis.sweep_spec import load_spec, spec_from_mapping
+from hoistcable.symbolic.config import case_from_mapping
+from hoistcable.symbolic.errors import ParameterError
 
 SHORT_TOWER = {
     "prototype.elevator.initial_length_m": 101.0,
@@ -279,7 +279,7 @@ def test_ctrl_c_on_the_command_line_keeps_what_is_done(tmp_path):
     data["profiles"] = [{"kind": "optimal", "duration_s": durations, "modes": 8}]
     spec = write_spec(tmp_path / "s.toml", data)
     out = tmp_path / "out"
-    command = [sys.executable, "-m", "analysis.cli", "sweep", str(spec), "-o", str(out)]
+    command = [sys.executable, "-m", "hoistcable", "sweep", str(spec), "-o", str(out)]
     process = subprocess.Popen(
         [*command, "--workers", "2"],
         stdout=subprocess.PIPE,

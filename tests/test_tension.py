@@ -7,12 +7,12 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from analysis.tension_study import tension_study
-from planning.catalog import named_profile
-from symbolic.config import case_from_mapping
-from symbolic.errors import ParameterError
-from symbolic.parameters import Counterweight
-from symbolic.tension import BandLoopTensions, prototype_tensions, top_of_car_tension
+from hoistcable.analysis.tension_study import tension_study
+from hoistcable.planning.catalog import named_profile
+from hoistcable.symbolic.config import case_from_mapping
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.parameters import Counterweight
+from hoistcable.symbolic.tension import BandLoopTensions, prototype_tensions, top_of_car_tension
 from tests.test_parameters import with_value
 
 LENGTHS = np.linspace(0.31, 2.51, 23)

@@ -2,7 +2,7 @@
 
 import json
 
-from analysis.tradeoff import plot_tradeoff, tradeoff
+from hoistcable.analysis.tradeoff import plot_tradeoff, tradeoff
 
 
 def test_front_keeps_unsolved_points_and_plots(case):

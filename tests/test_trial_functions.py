@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from symbolic.trial_functions import (
+from hoistcable.symbolic.trial_functions import (
     clamped_beam_modes,
     clamped_beam_roots,
     modal_integrals,

@@ -5,8 +5,8 @@ import dataclasses
 
 import pytest
 
-from analysis.reproduction import all_rows, build_table, evaluate, printed_tolerance
-from symbolic.parameters import Case, System
+from hoistcable.analysis.reproduction import all_rows, build_table, evaluate, printed_tolerance
+from hoistcable.symbolic.parameters import Case, System
 
 
 def perturbed(case: Case) -> Case:

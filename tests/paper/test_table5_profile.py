@@ -2,7 +2,7 @@
 
 import pytest
 
-from planning.quintic import quintic_for
+from hoistcable.planning.quintic import quintic_for
 
 # Exact values of Eqs. (37)-(50) at β = 1/6 for Table 1: t3 = v/(a (1 − β)) = 8 s,
 # t1 = β t3 = 4/3 s, t4 = t3 + (150 − 2 p3)/v = 30 s with p3 = v t3 / 2 = 20 m.

@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from analysis.reproduction import printed_tolerance
-from analysis.reproduction_rows import TABLE6
-from planning.quintic import quintic_for
-from planning.scaled import model_profile, scale_profile
-from symbolic.scaling import Similarity
+from hoistcable.analysis.reproduction import printed_tolerance
+from hoistcable.analysis.reproduction_rows import TABLE6
+from hoistcable.planning.quintic import quintic_for
+from hoistcable.planning.scaled import model_profile, scale_profile
+from hoistcable.symbolic.scaling import Similarity
 
 
 def printed_entries(profile):

@@ -1,0 +1,1 @@
+"""The built-in cases and building of the command line, as TOML."""
