@@ -335,11 +335,15 @@ def _cmd_export(args: argparse.Namespace) -> int:
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from hoistcable.analysis.report import build_report
+    from hoistcable.analysis.study import StudySettings
     from hoistcable.symbolic.config import load_lab
 
     case = load_case(args.config)
     lab = load_lab(args.config)
-    build_report(case, args.output, force=args.force, progress=_progress, lab=lab)
+    settings = StudySettings.full_run() if args.full else StudySettings()
+    build_report(
+        case, args.output, settings=settings, force=args.force, progress=_progress, lab=lab
+    )
     print(f"report written to {args.output}/index.html")
     return 0
 
@@ -732,6 +736,13 @@ def _parser() -> argparse.ArgumentParser:
         "-o", "--output", default="report", metavar="DIR", help="report folder (default report/)"
     )
     p.add_argument("--force", action="store_true", help="replace an existing report folder")
+    p.add_argument(
+        "--full",
+        action="store_true",
+        help="add the long studies (convergence to n = 150, the design search over 200 "
+        "designs, the free optimum on the front); the page lists what a run without it "
+        "left out",
+    )
 
     from hoistcable.planning.optimal import COMFORT
 

@@ -9,26 +9,28 @@ from typing import Any
 
 import numpy as np
 
-from hoistcable.analysis.comparison import compare_model_with_prototype
+from hoistcable.analysis.comparison import Comparison, compare_model_with_prototype
 from hoistcable.analysis.fanout import fan_out_values
 from hoistcable.symbolic.parameters import Case
 
-__all__ = ["DEFAULT_MODES", "convergence_study", "format_convergence"]
+__all__ = [
+    "DEFAULT_MODES",
+    "convergence_study",
+    "convergence_table",
+    "format_convergence",
+    "point_of",
+]
 
 DEFAULT_MODES = (10, 20, 30, 40, 60, 100, 150)
 CONVERGED = 0.01  # an output is called converged at n when it is within 1 % of the largest n
 
 
-def _point(task: dict[str, Any]) -> tuple[dict[str, Any], tuple[np.ndarray, np.ndarray]]:
-    """One n of the study (runs on a worker): the comparison's figures and the prototype's
-    energy and displacement curves."""
-    n = task["modes"]
-    c = compare_model_with_prototype(
-        task["case"], modes=n, intervals=task["intervals"], basis=task["basis"]
-    )
-    summary = c.summary()
+def point_of(comparison: Comparison) -> tuple[dict[str, Any], tuple[np.ndarray, np.ndarray]]:
+    """One n of the study: the comparison's figures and the prototype's energy and
+    displacement curves."""
+    summary = comparison.summary()
     row = {
-        "modes": n,
+        "modes": summary["modes"],
         "prototype_energy_start_J": summary["prototype_energy_start_J"],
         "prototype_energy_end_J": summary["prototype_energy_end_J"],
         "predicted_energy_end_J": summary["predicted_energy_end_J"],
@@ -39,7 +41,16 @@ def _point(task: dict[str, Any]) -> tuple[dict[str, Any], tuple[np.ndarray, np.n
         "prototype_wall_time_s": summary["prototype_stats"]["wall_time_s"],
         "model_wall_time_s": summary["model_stats"]["wall_time_s"],
     }
-    return row, (c.prototype.energy_J, c.prototype.particle_displacement_m)
+    return row, (comparison.prototype.energy_J, comparison.prototype.particle_displacement_m)
+
+
+def _point(task: dict[str, Any]) -> tuple[dict[str, Any], tuple[np.ndarray, np.ndarray]]:
+    """One n of the study, run on a worker."""
+    return point_of(
+        compare_model_with_prototype(
+            task["case"], modes=task["modes"], intervals=task["intervals"], basis=task["basis"]
+        )
+    )
 
 
 def convergence_study(
@@ -67,7 +78,15 @@ def convergence_study(
         progress=progress,
         label=lambda task: f"convergence: n = {task['modes']}",
     )
-    rows = [row for row, _ in values]
+    return convergence_table(values)
+
+
+def convergence_table(
+    values: Sequence[tuple[dict[str, Any], tuple[np.ndarray, np.ndarray]]],
+) -> dict[str, Any]:
+    """The study from its points (:func:`point_of`, in increasing n): each output's relative
+    difference to the largest n, and the first n at which it is within 1 % of it."""
+    rows = [dict(row) for row, _ in values]
     curves = {row["modes"]: curve for row, curve in values}
     reference = rows[-1]
     e_ref, y_ref = curves[reference["modes"]]
@@ -89,12 +108,17 @@ def convergence_study(
         ok = [r["modes"] for r in rows if (r["rel_diff"].get(key, r.get(key)) <= CONVERGED)]
         first[key] = ok[0] if ok else None
     at30 = {key: (n is not None and n <= 30) for key, n in first.items()}
+    # the case's verdict: the first n below the reference at which every output is within
+    # the tolerance (None: not before the largest n run)
+    every = [n for n in first.values() if n is not None]
+    converged = max(every) if len(every) == len(first) and max(every) < reference["modes"] else None
     return {
         "reference_modes": reference["modes"],
         "tolerance": CONVERGED,
         "rows": rows,
         "converged_from": first,
-        "converged_at_30": at30,
+        "converged_at_30": at30,  # the paper's claim of Sec. 7, checked
+        "every_output_converged_from": converged,
     }
 
 

@@ -17,7 +17,7 @@ from hoistcable.planning.quintic import quintic_for
 from hoistcable.planning.ruckig_trajectory import plan_ruckig
 from hoistcable.symbolic.parameters import System
 
-__all__ = ["plot_tradeoff", "tradeoff"]
+__all__ = ["front_durations_s", "front_jerks_m_s3", "plot_tradeoff", "tradeoff"]
 
 
 def _energy_at_arrival(system: System, profile: PiecewiseProfile, modes: int) -> float:
@@ -56,6 +56,27 @@ def _optimal_point(task: dict[str, Any]) -> tuple[PiecewiseProfile | None, float
 JERK_MULTIPLES = (0.5, 0.7, 1.0, 1.4, 1.8, 3.0)
 
 
+def front_jerks_m_s3(system: System) -> tuple[float, ...]:
+    """ruckig's jerk limits of the front: :data:`JERK_MULTIPLES` of the case's own quintic
+    peak jerk."""
+    peak = quintic_for(system.elevator).peak_jerk_m_s3
+    return tuple(float(m * peak) for m in JERK_MULTIPLES)
+
+
+def front_durations_s(system: System, points: int = 5) -> list[float]:
+    """The optima's flight times of the front: ``points`` from 1 % above ruckig's minimum
+    at the quintic's limits up to 1.1 times the quintic's own T, and that T."""
+    e = system.elevator
+    quintic = quintic_for(e)
+    fastest = plan_ruckig(
+        e.travel_m, e.max_velocity_m_s, e.max_acceleration_m_s2, quintic.peak_jerk_m_s3
+    ).duration_s
+    # ruckig's minimum itself is bang-bang in jerk, which no finite grid of jerk steps
+    # meets exactly (ruckig's own front has that point): start 1 % above it
+    sweep = np.round(np.linspace(1.01 * fastest, 1.1 * quintic.duration_s, points), 2)
+    return sorted({*(float(x) for x in sweep), quintic.duration_s})
+
+
 def tradeoff(
     system: System,
     *,
@@ -82,9 +103,8 @@ def tradeoff(
         check_positive(f"durations_s[{k}]", value, "s")
     for k, value in enumerate(betas):
         check_range(f"betas[{k}]", value, 0.0, 0.5)
-    if jerks_m_s3 is None:  # ruckig's jerk limits around the case's own quintic peak jerk
-        peak = quintic_for(system.elevator).peak_jerk_m_s3
-        jerks_m_s3 = tuple(float(m * peak) for m in JERK_MULTIPLES)
+    if jerks_m_s3 is None:
+        jerks_m_s3 = front_jerks_m_s3(system)
     for k, value in enumerate(jerks_m_s3):
         check_positive(f"jerks_m_s3[{k}]", value, "m/s^3")
     check_count("check_modes", check_modes)
@@ -92,14 +112,7 @@ def tradeoff(
     check_count("intervals", intervals)
     e = system.elevator
     if durations_s is None:
-        quintic = quintic_for(e)
-        fastest = plan_ruckig(
-            e.travel_m, e.max_velocity_m_s, e.max_acceleration_m_s2, quintic.peak_jerk_m_s3
-        ).duration_s
-        # ruckig's minimum itself is bang-bang in jerk, which no finite grid of jerk steps
-        # meets exactly (ruckig's own front has that point): start 1 % above it
-        sweep = np.round(np.linspace(1.01 * fastest, 1.1 * quintic.duration_s, 5), 2)
-        durations_s = sorted({*(float(x) for x in sweep), quintic.duration_s})
+        durations_s = front_durations_s(system)
     points: list[dict[str, Any]] = []
 
     def add(
@@ -164,8 +177,17 @@ def plot_tradeoff(points: list[dict[str, Any]]):
         "quintic": "quintic over β",
         "ruckig": "ruckig over the jerk limit",
         "optimal": "optimal (IPOPT), final energy",
+        "comfortable optimum": "comfortable optimum, final energy",
+        "structured optimum": "structured optimum (seven regions)",
     }
-    for kind, marker in (("quintic", "o-"), ("ruckig", "s-"), ("optimal", "^-")):
+    markers = {
+        "quintic": "o-",
+        "ruckig": "s-",
+        "optimal": "^-",
+        "comfortable optimum": "v-",
+        "structured optimum": "D-",
+    }
+    for kind, marker in markers.items():
         pts = sorted(
             (p for p in points if p["kind"] == kind and p["residual_energy_J"] is not None),
             key=lambda p: p["flight_time_s"],

@@ -79,6 +79,7 @@ __all__ = [
     "DriveTable",
     "TorqueFeedForward",
     "drive_table",
+    "standard_drive_tables",
     "write_drive_table",
     "write_drive_tables",
 ]
@@ -636,6 +637,35 @@ STANDARD_TABLES = (
 )
 
 
+def standard_drive_tables(
+    profile: PiecewiseProfile, drive: Drive, base: str, *, bound_counts: float = 1.0
+) -> list[tuple[dict[str, Any], DriveTable | None]]:
+    """Each of :data:`STANDARD_TABLES` at the longest cycle that meets the bound, with its
+    row (file ``base_<suffix>``, cycle, errors), or None and the reason in the row why no
+    cycle does."""
+    out: list[tuple[dict[str, Any], DriveTable | None]] = []
+    for name, options, suffix in STANDARD_TABLES:
+        row: dict[str, Any] = {"format": name, "file": f"{base}_{suffix}"}
+        if name == "csp":
+            row["format"] = f"csp ({options.interpolation})"
+        try:
+            table = drive_table(
+                name, profile, drive, cycle_s="auto", bound_counts=bound_counts, options=options
+            )
+        except InterpolationBoundError as error:
+            out.append(({**row, "file": None, "note": error.allowed}, None))
+            continue
+        row.update(
+            rows=table.rows,
+            cycle_s=table.cycle_s,
+            interpolation=table.interpolation,
+            interpolation_error_counts=table.error.position_counts,
+            interpolation_error_m_s=table.error.velocity_m_s,
+        )
+        out.append((row, table))
+    return out
+
+
 def write_drive_tables(
     profile: PiecewiseProfile,
     drive: Drive,
@@ -646,29 +676,9 @@ def write_drive_tables(
     force: bool = False,
 ) -> list[dict[str, Any]]:
     """Write ``base_<suffix>`` in ``folder`` for each of :data:`STANDARD_TABLES` at the
-    longest cycle that meets the bound; one row a table (file, cycle, errors), or the reason
-    why none was written."""
-    rows = []
-    for name, options, suffix in STANDARD_TABLES:
-        row: dict[str, Any] = {"format": name, "file": f"{base}_{suffix}"}
-        if name == "csp":
-            row["format"] = f"csp ({options.interpolation})"
-        try:
-            table = drive_table(
-                name, profile, drive, cycle_s="auto", bound_counts=bound_counts, options=options
-            )
-        except InterpolationBoundError as error:
-            rows.append({**row, "file": None, "note": error.allowed})
-            continue
-        write_drive_table(table, Path(folder) / row["file"], force=force)
-        rows.append(
-            {
-                **row,
-                "rows": table.rows,
-                "cycle_s": table.cycle_s,
-                "interpolation": table.interpolation,
-                "interpolation_error_counts": table.error.position_counts,
-                "interpolation_error_m_s": table.error.velocity_m_s,
-            }
-        )
-    return rows
+    longest cycle that meets the bound (:func:`standard_drive_tables`); one row a table."""
+    tables = standard_drive_tables(profile, drive, base, bound_counts=bound_counts)
+    for row, table in tables:
+        if table is not None:
+            write_drive_table(table, Path(folder) / row["file"], force=force)
+    return [row for row, _ in tables]

@@ -14,10 +14,15 @@ import pytest
 from hoistcable.analysis.report import ReportSettings, build_report
 from hoistcable.symbolic.errors import ParameterError
 
+# every study at a few modes; the studies past the paper on the clamped basis too, whose
+# small NLPs solve in a second (the layered basis needs n >= 6 and stiff integration)
 SMALL = ReportSettings(
     modes=6,
     intervals=100,
     convergence_modes=(4, 8),
+    basis="clamped",
+    basis_modes=6,
+    basis_convergence_modes=(4, 6),
     front_betas=(0.1, 0.3),
     front_jerks_m_s3=(0.8, 1.5),
     export_modes=4,
@@ -26,6 +31,7 @@ SMALL = ReportSettings(
     front_durations_s=(38.0, 41.0),
     robust_modes=3,
     design_simulations=2,
+    design_modes=4,
 )
 SECTIONS = [
     "design",
@@ -35,10 +41,14 @@ SECTIONS = [
     "responses",
     "drive-tables",
     "front",
+    "robustness",
     "frequencies",
     "reproduction",
     "convergence",
+    "basis-convergence",
+    "export",
 ]
+PROFILES = 5  # quintic, ruckig at two jerks, the comfortable and the structured optimum
 
 
 class Page(HTMLParser):
@@ -74,8 +84,46 @@ class Page(HTMLParser):
             self.tables.append(self._table)
 
 
+def _recording(calls: list[tuple], name: str, function):
+    """``function`` that appends the key of each call (its name and arguments) to calls."""
+
+    def key(value):
+        if hasattr(value, "serialize"):  # a CasADi Function: by its whole definition
+            return value.serialize()
+        return repr(value)
+
+    def wrapper(*args, **kwargs):
+        calls.append((name, *map(key, args), *sorted((k, key(v)) for k, v in kwargs.items())))
+        return function(*args, **kwargs)
+
+    return wrapper
+
+
 @pytest.fixture(scope="module")
-def report(case, tmp_path_factory):
+def solves():
+    """Every simulation and NLP that runs in this process while the report is built, by the
+    arguments it was called with: patched wherever a module of hoistcable holds them."""
+    import sys
+
+    from hoistcable.planning import optimal, structured
+    from hoistcable.symbolic import simulation
+
+    targets = {
+        "simulate": simulation.simulate,
+        "optimize_profile": optimal.optimize_profile,
+        "optimize_structured": structured.optimize_structured,
+    }
+    calls: list[tuple] = []
+    with pytest.MonkeyPatch.context() as mp:
+        for module in [m for n, m in sys.modules.items() if n.startswith("hoistcable.")]:
+            for name, function in targets.items():
+                if getattr(module, name, None) is function:
+                    mp.setattr(module, name, _recording(calls, name, function))
+        yield calls
+
+
+@pytest.fixture(scope="module")
+def report(case, tmp_path_factory, solves):
     folder = tmp_path_factory.mktemp("r") / "report"
     build_report(case, folder, settings=SMALL)
     page = Page()
@@ -98,7 +146,7 @@ def test_every_section_is_present(report):
 
 def test_images_exist_and_are_png(report):
     folder, page, _ = report
-    assert len(page.images) == 8  # Fig. 3, Figs. 4-5, four Fig. 6, the front
+    assert len(page.images) == 4 + PROFILES  # Fig. 3, Figs. 4-5, the front, Fig. 6 each
     for src in page.images:
         data = (folder / src).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n", src
@@ -120,8 +168,8 @@ def test_summary_agrees_with_the_page(report):
 
 def test_outputs_beside_the_page(report):
     folder, _, summary = report
-    assert len(list((folder / "servo").glob("*_1ms.csv"))) == 4  # quintic, two ruckig, optimal
-    assert len(list((folder / "servo").glob("*_pvt_10ms.csv"))) == 4
+    assert len(list((folder / "servo").glob("*_1ms.csv"))) == PROFILES
+    assert len(list((folder / "servo").glob("*_pvt_10ms.csv"))) == PROFILES
     assert list((folder / "export_prototype").glob("*.c")) and list(
         (folder / "export_model").glob("*.c")
     )
@@ -132,9 +180,24 @@ def test_drive_tables_are_linked_and_within_the_bound(report):
     folder, _, summary = report
     links = re.findall(r'href="(servo/[^"]+)"', (folder / "index.html").read_text())
     rows = summary["drive_tables"]
-    assert len(links) == len(rows) == 4 * 6  # four profiles, six controller tables each
+    assert len(links) == len(rows) == PROFILES * 6  # six controller tables a profile
     assert all((folder / link).is_file() for link in links)
     assert max(r["interpolation_error_counts"] for r in rows) <= 1.0  # the default bound
+
+
+def test_no_simulation_or_nlp_runs_twice_with_the_same_arguments(report, solves):
+    # the study keeps every result by its key: a repeat of the same call would be work done
+    # twice (the design search's, the sections' and the reproduction's included)
+    assert len(solves) > 20  # the instrument saw the report's work
+    repeated = {call[:1] + call[-3:] for call in solves if solves.count(call) > 1}
+    assert not repeated, (
+        f"{len(solves) - len(set(solves))} repeated calls, e.g. {sorted(repeated)[:3]}"
+    )
+
+
+def test_summary_lists_what_the_run_left_out(report):
+    _, _, summary = report
+    assert summary["left_out"] and all("--full" in line for line in summary["left_out"])
 
 
 def test_existing_folder_needs_force(case, report):

@@ -1,0 +1,350 @@
+"""One study of a case: every expensive result (a simulation of prototype and model, an
+optimal profile, a design search, the reproduction table) computed once, by its full key,
+and kept, so that the report's sections, which read them in any order, never compute a
+result twice.
+
+A key holds everything that changes the result: the kind of result, the profile (its
+regions' coefficients), the number of trial functions n, the basis, the output grid, the
+tolerances and, for an optimum, every option of the NLP. The case is the study's own.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Hashable
+from dataclasses import dataclass, field, fields
+from typing import Any, TypeVar
+
+from hoistcable.analysis.comparison import (
+    Comparison,
+    compare_with_prototype_result,
+    simulate_prototype,
+)
+from hoistcable.analysis.convergence import convergence_table, point_of
+from hoistcable.analysis.fanout import format_duration
+from hoistcable.analysis.profile_report import COMFORT_JERK_M_S3
+from hoistcable.analysis.tradeoff import front_durations_s, front_jerks_m_s3
+from hoistcable.planning.catalog import named_profile
+from hoistcable.planning.metrics import ride_metrics
+from hoistcable.planning.optimal import COMFORT, OptimalResult, OptimizationError, optimize_profile
+from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.planning.quintic import PAPER_BETA, quintic_for
+from hoistcable.planning.ruckig_trajectory import plan_ruckig
+from hoistcable.planning.scaled import scale_profile, table6_similarity
+from hoistcable.planning.structured import optimize_structured
+from hoistcable.symbolic.config import paper_lab
+from hoistcable.symbolic.lab import Lab
+from hoistcable.symbolic.parameters import Case
+from hoistcable.symbolic.simulation import SimulationResult
+
+__all__ = ["Study", "StudySettings", "profile_key"]
+
+T = TypeVar("T")
+
+
+@dataclass(frozen=True)
+class StudySettings:
+    """How much a study computes. Fig. 6, the ε rows and the convergence table are the
+    paper's: its clamped basis at ``modes`` with ``intervals`` output intervals. Every study
+    past the paper (the optima, the front, the basis convergence, the design search, sway,
+    shaping) runs on the converged ``basis`` at ``basis_modes``; ``full`` adds the long
+    studies that the three-minute report leaves out."""
+
+    modes: int = 30
+    intervals: int = 1000
+    convergence_modes: tuple[int, ...] = (10, 20, 30, 40, 60)
+    basis: str = "layered"
+    basis_modes: int = 18
+    basis_convergence_modes: tuple[int, ...] = (8, 12, 16, 20, 26)
+    front_betas: tuple[float, ...] = (0.05, 0.1, 1 / 6, 0.25, 0.35, 0.5)
+    front_jerks_m_s3: tuple[float, ...] | None = None  # default: multiples of the quintic's
+    front_durations_s: tuple[float, ...] | None = None  # default: around the quintic's T
+    export_modes: int = 30
+    optimal_modes: int = 12
+    optimal_intervals: int = 40
+    robust_modes: int = 10
+    design_simulations: int = 24  # feasible designs simulated by the search; 0: no search
+    design_modes: int = 12
+    full: bool = False
+    extra_profiles: dict[str, PiecewiseProfile] = field(default_factory=dict)
+
+    @classmethod
+    def full_run(cls, **changes: Any) -> StudySettings:
+        """The long studies too: the convergence table to n = 100 and 150, the design
+        search over 200 designs, the free (uncomfortable) optimum on the front."""
+        values = {
+            "convergence_modes": (10, 20, 30, 40, 60, 100, 150),
+            "basis_convergence_modes": (8, 12, 16, 20, 26, 34, 44),
+            "design_simulations": 200,
+            "full": True,
+        }
+        return cls(**{**values, **changes})
+
+    def as_dict(self) -> dict[str, Any]:
+        return {f.name: getattr(self, f.name) for f in fields(self) if f.name != "extra_profiles"}
+
+
+def profile_key(profile: PiecewiseProfile) -> tuple:
+    """A profile by its content: its breakpoints and every region's coefficients."""
+    return (
+        tuple(float(t) for t in profile.breakpoints_s),
+        tuple(float(c) for c in profile.coefficients.ravel()),
+    )
+
+
+class Study:
+    """The results of one case, each computed on first request and kept by its key.
+
+    ``computed`` lists the key of every result in the order it was computed: a key that
+    appears twice would be a result computed twice. ``progress`` gets one line per result
+    computed, with the time elapsed since the study began."""
+
+    def __init__(
+        self,
+        case: Case,
+        settings: StudySettings | None = None,
+        *,
+        lab: Lab | None = None,
+        progress: Callable[[str], None] = lambda s: None,
+    ) -> None:
+        self.case = case
+        self.settings = settings or StudySettings()
+        self.lab = lab or paper_lab()
+        self.progress = progress
+        self.computed: list[tuple] = []
+        self.started = time.perf_counter()
+        self._memo: dict[Hashable, Any] = {}
+
+    def elapsed_s(self) -> float:
+        return time.perf_counter() - self.started
+
+    def result(self, key: tuple, compute: Callable[[], T], what: str = "") -> T:
+        """The result of ``key``, computed by ``compute()`` on first request."""
+        if key in self._memo:
+            return self._memo[key]
+        if what:
+            self.progress(f"[{format_duration(self.elapsed_s())}] {what} ...")
+        value = compute()
+        self._memo[key] = value
+        self.computed.append(key)
+        return value
+
+    # -- profiles ------------------------------------------------------------------------
+
+    def prototype_profiles(self) -> dict[str, PiecewiseProfile]:
+        """The profiles of the report: the quintic of Table 5, ruckig at its jerk and at a
+        comfortable jerk, the comfortable optimum and the structured optimum at the
+        quintic's T (both on the converged basis), and the settings' extra profiles."""
+
+        def compute() -> dict[str, PiecewiseProfile]:
+            quintic = quintic_for(self.case.prototype.elevator, PAPER_BETA)
+            v, a = quintic.peak_velocity_m_s, quintic.peak_acceleration_m_s2
+            out = {
+                "quintic (Table 5)": quintic,
+                "ruckig, quintic's jerk": plan_ruckig(
+                    quintic.travel_m, v, a, quintic.peak_jerk_m_s3
+                ),
+                f"ruckig, {COMFORT_JERK_M_S3:g} m/s³": plan_ruckig(
+                    quintic.travel_m, v, a, COMFORT_JERK_M_S3
+                ),
+            }
+            s = self.settings
+            out[f"comfortable optimum, {s.basis} n = {s.optimal_modes}"] = self.optimum().profile
+            out[f"structured optimum, {s.basis} n = {s.optimal_modes}"] = self.structured().profile
+            out.update(s.extra_profiles)
+            return out
+
+        return self.result(("prototype profiles",), compute)
+
+    def model_profile(self, profile: PiecewiseProfile) -> PiecewiseProfile:
+        """The model's profile of a prototype profile, scaled by Eq. (51) with Table 6's
+        similarity."""
+        return scale_profile(profile, table6_similarity(self.case))
+
+    # -- simulations ---------------------------------------------------------------------
+
+    def prototype_response(
+        self,
+        profile: PiecewiseProfile,
+        *,
+        modes: int,
+        basis: str,
+        intervals: int | None = None,
+        rtol: float = 1e-8,
+    ) -> SimulationResult:
+        """The prototype's response under ``profile`` (its flight), from Eq. (62)."""
+        intervals = intervals or self.settings.intervals
+        key = ("prototype", profile_key(profile), modes, basis, intervals, rtol)
+        return self.result(
+            key,
+            lambda: simulate_prototype(
+                self.case,
+                modes=modes,
+                intervals=intervals,
+                prototype_profile=profile,
+                rtol=rtol,
+                basis=basis,
+            ),
+            f"prototype response, {basis} n = {modes}",
+        )
+
+    def comparison(
+        self,
+        profile: PiecewiseProfile,
+        *,
+        modes: int,
+        basis: str,
+        intervals: int | None = None,
+        rtol: float = 1e-8,
+    ) -> Comparison:
+        """Fig. 6 for ``profile``: the prototype under it and the model under its Eq. (51)
+        image, compared by Eq. (64)."""
+        intervals = intervals or self.settings.intervals
+        prototype = self.prototype_response(
+            profile, modes=modes, basis=basis, intervals=intervals, rtol=rtol
+        )
+        key = ("comparison", profile_key(profile), modes, basis, intervals, rtol)
+        return self.result(
+            key,
+            lambda: compare_with_prototype_result(
+                self.case,
+                prototype,
+                modes=modes,
+                model_profile=self.model_profile(profile),
+                rtol=rtol,
+            ),
+            f"model response, {basis} n = {modes}",
+        )
+
+    def quintic_comparison(self, modes: int, basis: str = "clamped") -> Comparison:
+        """Fig. 6 as printed (the quintic of Table 5, the model under the Table 6 profile)."""
+        quintic = named_profile(self.case, "quintic", "prototype")
+        return self.comparison(quintic, modes=modes, basis=basis)
+
+    def convergence(self, basis: str, modes: tuple[int, ...]) -> dict[str, Any]:
+        """The convergence table of Fig. 6 in n for ``basis``, against its largest n."""
+        return convergence_table(
+            [point_of(self.quintic_comparison(n, basis)) for n in sorted(modes)]
+        )
+
+    # -- optima --------------------------------------------------------------------------
+
+    def optimum(self, **options: Any) -> OptimalResult:
+        """An optimal profile of the prototype (:func:`optimize_profile`): by default the
+        comfortable E(T) optimum at the quintic's T on the converged basis."""
+        s = self.settings
+        options = {
+            "modes": s.optimal_modes,
+            "basis": s.basis,
+            "intervals": s.optimal_intervals,
+            "comfort": COMFORT,
+            **options,
+        }
+        key = ("optimum", *sorted((k, repr(v)) for k, v in options.items()))
+        label = ", ".join(f"{k} {v}" for k, v in options.items() if k not in ("comfort",))
+        return self.result(
+            key,
+            lambda: optimize_profile(self.case.prototype, **options),
+            f"optimal profile ({label}, comfort {'on' if options['comfort'] else 'off'})",
+        )
+
+    def structured(self, **options: Any) -> OptimalResult:
+        """The structured optimum (the seven-region family's parameters as the decision
+        variables) on the converged basis."""
+        s = self.settings
+        options = {"modes": s.optimal_modes, "basis": s.basis, **options}
+        key = ("structured", *sorted((k, repr(v)) for k, v in options.items()))
+        return self.result(
+            key,
+            lambda: optimize_structured(self.case.prototype, **options),
+            "structured optimum",
+        )
+
+    # -- the front and the robustness of the optima ------------------------------------
+
+    def residual_energy_J(self, profile: PiecewiseProfile) -> float:
+        """E(T) of the prototype under ``profile`` on the converged basis: the yardstick of
+        every point of the front."""
+        s = self.settings
+        r = self.prototype_response(profile, modes=s.basis_modes, basis=s.basis, intervals=200)
+        return float(r.energy_J[-1])
+
+    def front(self) -> dict[str, Any]:
+        """Flight time against residual vibration: the quintic over β, ruckig over its jerk
+        limit, and at each flight time of the sweep the comfortable optimum and the
+        structured optimum (with ``full``, also the free optimum), each with its E(T) on
+        the converged basis and its cruise's peak-to-peak acceleration."""
+        s, system = self.settings, self.case.prototype
+        e = system.elevator
+        durations = s.front_durations_s or tuple(front_durations_s(system, 3))
+        jerks = s.front_jerks_m_s3 or front_jerks_m_s3(system)
+        points: list[dict[str, Any]] = []
+
+        def add(kind: str, parameter: float, profile: PiecewiseProfile | None, note=""):
+            energy = None if profile is None else self.residual_energy_J(profile)
+            ride = None if profile is None else ride_metrics(profile).ride_quality
+            points.append(
+                {
+                    "kind": kind,
+                    "parameter": parameter,
+                    "flight_time_s": parameter if profile is None else profile.duration_s,
+                    "residual_energy_J": energy,
+                    "cruise_peak_to_peak_m_s2": None
+                    if ride is None
+                    else ride.cruise_peak_to_peak_m_s2,
+                    "note": note,
+                }
+            )
+
+        for beta in s.front_betas:
+            add("quintic", beta, quintic_for(e, beta))
+        for jerk in jerks:
+            add(
+                "ruckig",
+                jerk,
+                plan_ruckig(e.travel_m, e.max_velocity_m_s, e.max_acceleration_m_s2, jerk),
+            )
+        kinds = [("comfortable optimum", self.optimum, {})]
+        kinds.append(("structured optimum", self.structured, {}))
+        if s.full:
+            kinds.append(("optimal", self.optimum, {"comfort": None}))
+        for T in durations:
+            for kind, solve, extra in kinds:
+                try:
+                    # feasible solves take 30-100 iterations; the cap keeps a hopeless T short
+                    result = solve(duration_s=float(T), max_iter=200, **extra)
+                except OptimizationError as error:
+                    add(kind, float(T), None, f"not solved: {error}")
+                else:
+                    add(kind, float(T), result.profile)
+        note = (
+            "The free (uncomfortable) optimum is on the front of 'hoistcable run --full' and "
+            "of 'hoistcable tradeoff'."
+            if not s.full
+            else ""
+        )
+        return {
+            "points": points,
+            "basis": s.basis,
+            "modes": s.basis_modes,
+            "nlp_modes": s.optimal_modes,
+            "intervals": s.optimal_intervals,
+            "optima_note": note,
+        }
+
+    def robustness(self) -> dict[str, Any]:
+        """The comfortable E(T) optimum and the comfortable robust optimum at
+        ``robust_modes``, with their mean and worst-case amplification of the energy over
+        all initial states (objective ``robust``)."""
+        s = self.settings
+        out: dict[str, Any] = {"basis": s.basis, "modes": s.robust_modes}
+        for objective in ("final-energy", "robust"):
+            r = self.optimum(objective=objective, modes=s.robust_modes, robust_metrics=True)
+            out[objective] = {
+                **r.info["amplification"],
+                "residual_energy_nlp_J": r.residual_energy_nlp_J,
+                "warm_start_residual_energy_nlp_J": r.quintic_residual_energy_nlp_J,
+                "iterations": r.iterations,
+                "solve_time_s": r.solve_time_s,
+            }
+        return out
