@@ -252,3 +252,27 @@ def test_page_renders_in_headless_chromium(report, tmp_path):
     missing = [line for line in done.stderr.splitlines() if "ERR_FILE_NOT_FOUND" in line]
     assert not console and not missing, console + missing
     assert Path(shot).stat().st_size > 10_000
+
+
+def _cli_json(*argv: str) -> dict:
+    import io
+    from contextlib import redirect_stderr, redirect_stdout
+
+    from hoistcable.analysis.cli import main
+
+    out = io.StringIO()
+    with redirect_stdout(out), redirect_stderr(io.StringIO()):
+        assert main([*argv, "--json"]) == 0
+    return json.loads(out.getvalue())
+
+
+def test_report_numbers_are_the_commands(report):
+    # the same inputs through the individual commands give the page's numbers: Fig. 6 of
+    # the quintic (compare) to CVODES's reproducibility, the frequencies (frequencies) exactly
+    _, _, summary = report
+    compare = _cli_json("compare", "--modes", "6", "--intervals", "100")
+    quintic = summary["responses"]["quintic (Table 5)"]
+    for key in ("energy_error_percent", "prototype_energy_end_J", "predicted_energy_end_J"):
+        assert quintic[key] == pytest.approx(compare[key], rel=1e-9), key
+    frequencies = _cli_json("frequencies", "--target", "model")
+    assert summary["frequencies"]["model"]["fixed_beam_Hz"] == frequencies["fixed_beam_Hz"]
