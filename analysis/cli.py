@@ -509,8 +509,13 @@ def _cmd_sway(args: argparse.Namespace) -> int:
     return 0
 
 
+_QUIET = {"json": False}  # set per command: --json output stays alone, no progress lines
+
+
 def _progress(text: str) -> None:
-    print(text, file=sys.stderr, flush=True)
+    """One line of progress on stderr, none under --json."""
+    if not _QUIET["json"]:
+        print(text, file=sys.stderr, flush=True)
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -993,6 +998,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     with types.sigterm_raises():
         try:
             args = _parser().parse_args(argv)
+            _QUIET["json"] = bool(getattr(args, "json", False))
             types.check_outputs(args)
             types.check_planned_trip(args)
             status = args.run(args)

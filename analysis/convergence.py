@@ -133,10 +133,13 @@ def format_convergence(study: dict[str, Any]) -> str:
             f"{r['prototype_peak_particle_displacement_m']:>13.6g} {r['prototype_energy_curve_rel_diff']:>12.2e} "
             f"{r['prototype_displacement_curve_rel_diff']:>12.2e} {r['prototype_wall_time_s']:>8.2f} {r['model_wall_time_s']:>8.2f}"
         )
-    yes = [k for k, v in study["converged_at_30"].items() if v]
-    no = [k for k, v in study["converged_at_30"].items() if not v]
+    n = study["every_output_converged_from"]
     out.append(
-        f"within {study['tolerance']:.0%} of n = {ref} at n = 30: {', '.join(yes) or 'none'}"
+        f"every output within {study['tolerance']:.0%} of n = {ref} from n = {n}"
+        if n is not None
+        else f"not every output is within {study['tolerance']:.0%} of n = {ref} before it: "
+        "run larger n (or a basis that converges, --basis layered)"
     )
-    out.append(f"not yet at n = 30: {', '.join(no) or 'none'}")
+    no = [k for k, v in study["converged_at_30"].items() if not v]
+    out.append(f"the paper's n = 30 (Sec. 7): not yet within it: {', '.join(no) or 'none'}")
     return "\n".join(out)

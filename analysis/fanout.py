@@ -235,11 +235,13 @@ def fan_out(
                     on_outcome(outcome)
                 if progress is not None:
                     done = len(outcomes)
-                    left = (time.perf_counter() - started) / done * (len(items) - done)
+                    elapsed = time.perf_counter() - started
+                    left = elapsed / done * (len(items) - done)
                     state = "ok" if error is None else f"failed: {error}"
                     text = " ".join(filter(None, (label(items[i]), state)))
                     progress(
-                        f"[{done}/{len(items)} done, {failed} failed, about "
+                        f"[{done}/{len(items)} done, {failed} failed, "
+                        f"{format_duration(elapsed)} elapsed, about "
                         f"{format_duration(left)} left] {text}"
                     )
         finally:
