@@ -21,7 +21,7 @@ from hoistcable.analysis.comparison import (
     simulate_prototype,
 )
 from hoistcable.analysis.convergence import convergence_table, point_of
-from hoistcable.analysis.fanout import format_duration
+from hoistcable.analysis.fanout import fan_out_values, format_duration
 from hoistcable.analysis.profile_report import COMFORT_JERK_M_S3
 from hoistcable.analysis.tradeoff import front_durations_s, front_jerks_m_s3
 from hoistcable.planning.catalog import named_profile
@@ -65,6 +65,7 @@ class StudySettings:
     robust_modes: int = 10
     design_simulations: int = 24  # feasible designs simulated by the search; 0: no search
     design_modes: int = 12
+    workers: int = 2  # processes for the optima (fan_out); below 2, all in this process
     full: bool = False
     extra_profiles: dict[str, PiecewiseProfile] = field(default_factory=dict)
 
@@ -229,38 +230,101 @@ class Study:
 
     # -- optima --------------------------------------------------------------------------
 
-    def optimum(self, **options: Any) -> OptimalResult:
-        """An optimal profile of the prototype (:func:`optimize_profile`): by default the
-        comfortable E(T) optimum at the quintic's T on the converged basis."""
+    def _optimum_task(self, solver: str, options: dict[str, Any]) -> dict[str, Any]:
+        """The full options of an optimum: the settings' defaults, the quintic's T, and for
+        the unstructured NLP the comfort constraints unless ``comfort`` is given."""
         s = self.settings
-        options = {
+        full = {
             "modes": s.optimal_modes,
             "basis": s.basis,
             "intervals": s.optimal_intervals,
-            "comfort": COMFORT,
+            "duration_s": quintic_for(self.case.prototype.elevator).duration_s,
+            # feasible solves take 30-100 iterations; the cap keeps a hopeless T short
+            "max_iter": 200,
+            **({"comfort": COMFORT} if solver == "optimum" else {}),
             **options,
         }
-        key = ("optimum", *sorted((k, repr(v)) for k, v in options.items()))
-        label = ", ".join(f"{k} {v}" for k, v in options.items() if k not in ("comfort",))
-        return self.result(
-            key,
-            lambda: optimize_profile(self.case.prototype, **options),
-            f"optimal profile ({label}, comfort {'on' if options['comfort'] else 'off'})",
-        )
+        return {"solver": solver, "system": self.case.prototype, "options": full}
+
+    @staticmethod
+    def _optimum_key(task: dict[str, Any]) -> tuple:
+        return (task["solver"], *sorted((k, repr(v)) for k, v in task["options"].items()))
+
+    def _solved(self, task: dict[str, Any]) -> OptimalResult:
+        o = task["options"]
+        label = f"{task['solver']} (T = {o['duration_s']:.4g} s, {o['basis']} n = {o['modes']}"
+        if task["solver"] == "optimum":
+            label += f", {o.get('objective', 'final-energy')}, comfort "
+            label += "on" if o["comfort"] else "off"
+        outcome = self.result(self._optimum_key(task), lambda: _solve(task), label + ")")
+        if isinstance(outcome, OptimizationError):
+            raise outcome
+        return outcome
+
+    def optimum(self, **options: Any) -> OptimalResult:
+        """An optimal profile of the prototype (:func:`optimize_profile`): by default the
+        comfortable E(T) optimum at the quintic's T on the converged basis. A solve that
+        IPOPT does not report as successful raises OptimizationError (and is kept: asked
+        again, it raises again without solving)."""
+        return self._solved(self._optimum_task("optimum", options))
 
     def structured(self, **options: Any) -> OptimalResult:
         """The structured optimum (the seven-region family's parameters as the decision
-        variables) on the converged basis."""
-        s = self.settings
-        options = {"modes": s.optimal_modes, "basis": s.basis, **options}
-        key = ("structured", *sorted((k, repr(v)) for k, v in options.items()))
-        return self.result(
-            key,
-            lambda: optimize_structured(self.case.prototype, **options),
-            "structured optimum",
+        variables, :func:`optimize_structured`) on the converged basis."""
+        return self._solved(self._optimum_task("structured", options))
+
+    def prefetch(self, requests: list[tuple[str, dict[str, Any]]]) -> None:
+        """Solve the optima ``(solver, options)`` not yet known in parallel through
+        :func:`analysis.fanout.fan_out` (``settings.workers`` processes; below 2, nothing
+        is done here and each is solved when first asked for)."""
+        if self.settings.workers < 2:
+            return
+        tasks = [self._optimum_task(solver, options) for solver, options in requests]
+        missing = {self._optimum_key(t): t for t in tasks if self._optimum_key(t) not in self._memo}
+        if not missing:
+            return
+        self.progress(
+            f"[{format_duration(self.elapsed_s())}] {len(missing)} optimal profiles on "
+            f"{self.settings.workers} workers ..."
         )
+        values = fan_out_values(
+            _solve,
+            list(missing.values()),
+            workers=self.settings.workers,
+            progress=self.progress,
+            label=lambda t: f"{t['solver']} T = {t['options']['duration_s']:.4g} s",
+        )
+        for key, value in zip(missing, values, strict=True):
+            self._memo[key] = value
+            self.computed.append(key)
+
+    def optima_requests(self) -> list[tuple[str, dict[str, Any]]]:
+        """Every optimum the report asks for: the front's at each flight time (comfortable,
+        structured and, with ``full``, the free one) and the robustness section's two."""
+        s = self.settings
+        out: list[tuple[str, dict[str, Any]]] = []
+        for T in self.front_durations():
+            out += [("optimum", {"duration_s": T}), ("structured", {"duration_s": T})]
+            if s.full:
+                out.append(("optimum", {"duration_s": T, "comfort": None}))
+        for objective in ("final-energy", "robust"):
+            out.append(
+                (
+                    "optimum",
+                    {"objective": objective, "modes": s.robust_modes, "robust_metrics": True},
+                )
+            )
+        return out
 
     # -- the front and the robustness of the optima ------------------------------------
+
+    def front_durations(self) -> list[float]:
+        """The optima's flight times on the front: the settings' or three around the
+        case's own quintic's T, that T among them."""
+        s = self.settings
+        if s.front_durations_s:
+            return [float(T) for T in s.front_durations_s]
+        return front_durations_s(self.case.prototype, 2)
 
     def residual_energy_J(self, profile: PiecewiseProfile) -> float:
         """E(T) of the prototype under ``profile`` on the converged basis: the yardstick of
@@ -274,10 +338,10 @@ class Study:
         limit, and at each flight time of the sweep the comfortable optimum and the
         structured optimum (with ``full``, also the free optimum), each with its E(T) on
         the converged basis and its cruise's peak-to-peak acceleration."""
-        s, system = self.settings, self.case.prototype
-        e = system.elevator
-        durations = s.front_durations_s or tuple(front_durations_s(system, 3))
-        jerks = s.front_jerks_m_s3 or front_jerks_m_s3(system)
+        s = self.settings
+        e = self.case.prototype.elevator
+        durations = self.front_durations()
+        jerks = s.front_jerks_m_s3 or front_jerks_m_s3(self.case.prototype)
         points: list[dict[str, Any]] = []
 
         def add(kind: str, parameter: float, profile: PiecewiseProfile | None, note=""):
@@ -308,11 +372,11 @@ class Study:
         kinds.append(("structured optimum", self.structured, {}))
         if s.full:
             kinds.append(("optimal", self.optimum, {"comfort": None}))
+        self.prefetch(self.optima_requests())
         for T in durations:
             for kind, solve, extra in kinds:
                 try:
-                    # feasible solves take 30-100 iterations; the cap keeps a hopeless T short
-                    result = solve(duration_s=float(T), max_iter=200, **extra)
+                    result = solve(duration_s=T, **extra)
                 except OptimizationError as error:
                     add(kind, float(T), None, f"not solved: {error}")
                 else:
@@ -338,6 +402,7 @@ class Study:
         all initial states (objective ``robust``)."""
         s = self.settings
         out: dict[str, Any] = {"basis": s.basis, "modes": s.robust_modes}
+        self.prefetch(self.optima_requests())
         for objective in ("final-energy", "robust"):
             r = self.optimum(objective=objective, modes=s.robust_modes, robust_metrics=True)
             out[objective] = {
@@ -348,3 +413,12 @@ class Study:
                 "solve_time_s": r.solve_time_s,
             }
         return out
+
+
+def _solve(task: dict[str, Any]) -> OptimalResult | OptimizationError:
+    """One optimum (run in this process or on a worker); IPOPT's failure is its outcome."""
+    solver = optimize_profile if task["solver"] == "optimum" else optimize_structured
+    try:
+        return solver(task["system"], **task["options"])
+    except OptimizationError as error:
+        return error

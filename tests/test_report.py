@@ -32,6 +32,7 @@ SMALL = ReportSettings(
     robust_modes=3,
     design_simulations=2,
     design_modes=4,
+    workers=1,  # every solve in this process, where the instrument below sees it
 )
 SECTIONS = [
     "design",
@@ -276,3 +277,20 @@ def test_report_numbers_are_the_commands(report):
         assert quintic[key] == pytest.approx(compare[key], rel=1e-9), key
     frequencies = _cli_json("frequencies", "--target", "model")
     assert summary["frequencies"]["model"]["fixed_beam_Hz"] == frequencies["fixed_beam_Hz"]
+
+
+@pytest.mark.slow
+def test_optima_fanned_out_are_those_solved_here(case):
+    # the same NLP on a worker process and here: the same IPOPT iterations, the same profile
+    import dataclasses
+
+    from hoistcable.analysis.study import Study
+
+    request = [("optimum", {"duration_s": 39.0})]
+    fanned = Study(case, dataclasses.replace(SMALL, workers=2))
+    fanned.prefetch(request)
+    here = Study(case, SMALL)
+    a, b = fanned.optimum(duration_s=39.0), here.optimum(duration_s=39.0)
+    assert len(fanned.computed) == 1  # asked for after the prefetch, it is not solved again
+    assert a.iterations == b.iterations
+    assert a.profile.coefficients == pytest.approx(b.profile.coefficients, rel=1e-9, abs=1e-12)
