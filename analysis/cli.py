@@ -365,6 +365,19 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
         "max_jerk_m_s3": args.max_jerk,
         "print_level": 0 if args.json else 5,
     }
+    measured = None
+    if args.initial_state:
+        from hoistcable.planning.measured_state import measured_state_from_file
+        from hoistcable.symbolic.cable import CableModel
+
+        if args.structured:
+            raise ParameterError("--initial-state", args.initial_state, "not with --structured")
+        model = CableModel(system, args.modes, args.basis)
+        measured = measured_state_from_file(
+            model, args.initial_state, modes_estimated=args.estimate_modes
+        )
+        if not args.json:
+            _progress(f"initial state from {args.initial_state}: {measured.note}")
     if args.structured:
         from hoistcable.planning.structured import optimize_structured
 
@@ -375,6 +388,7 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
             system,
             continuous_jerk=args.continuous_jerk,
             comfort=comfort,
+            initial_state=measured,
             **common,
         )
     check = verify_optimal(result, system, modes=args.check_modes)
@@ -404,6 +418,12 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
             f"(ISO 18738-1, 10 Hz) {check['ride_quality']['cruise_peak_to_peak_m_s2']:.3g} m/s², "
             f"the quintic's {check['quintic_ride_quality']['cruise_peak_to_peak_m_s2']:.3g} m/s²"
         )
+        if measured is not None:
+            print(
+                f"initial state estimated: {measured.modes_estimated} modes from "
+                f"{measured.points} points, condition number {measured.condition_number:.3g}, "
+                f"residual {measured.residual_rms_m:.3g} m RMS, energy {measured.energy_J:.4g} J"
+            )
     return 0
 
 
@@ -812,6 +832,20 @@ def _parser() -> argparse.ArgumentParser:
         default=None,
         metavar="M_S3",
         help="jerk limit [m/s³] (default: the quintic's peak jerk)",
+    )
+    p.add_argument(
+        "--initial-state",
+        metavar="FILE.csv",
+        help="plan for the rope's measured state at departure: x_m,y_m[,y_t_m_s] at points "
+        "from the sheave (default: the paper's disturbance, Eq. 62)",
+    )
+    p.add_argument(
+        "--estimate-modes",
+        type=types.count("--estimate-modes", 1, 200),
+        default=None,
+        metavar="K",
+        help="natural modes fitted to --initial-state (default: as many as points, at most "
+        "--modes)",
     )
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("-o", "--output", metavar="FILE.json", help="save the optimal profile")

@@ -42,10 +42,12 @@ import casadi as ca
 import numpy as np
 
 from hoistcable.planning.limits import check_positive
+from hoistcable.planning.measured_state import MeasuredState
 from hoistcable.planning.profile import PiecewiseProfile, ProfileError
 from hoistcable.planning.quintic import quintic_for
 from hoistcable.symbolic.cable import CableModel
 from hoistcable.symbolic.compiled import compiled
+from hoistcable.symbolic.errors import ParameterError
 from hoistcable.symbolic.parameters import System
 from hoistcable.symbolic.simulation import gauss_step_s, quartic_disturbance
 
@@ -111,9 +113,12 @@ class OptimalResult:
     quintic_residual_energy_nlp_J: float
     objective_value: float
     info: dict[str, Any] = field(default_factory=dict)
+    initial_state: MeasuredState | None = field(default=None, repr=False)  # None: Eq. (62)
 
     def summary(self) -> dict[str, Any]:
-        out = {k: v for k, v in self.__dict__.items() if k != "profile"}
+        out = {k: v for k, v in self.__dict__.items() if k not in ("profile", "initial_state")}
+        if self.initial_state is not None:
+            out["initial_state"] = self.initial_state.summary()
         out["duration_s"] = self.profile.duration_s
         out["gain_nlp_percent"] = 100 * (
             1 - self.residual_energy_nlp_J / self.quintic_residual_energy_nlp_J
@@ -255,6 +260,116 @@ def _ipopt_options(max_iter: int, print_level: int) -> dict[str, Any]:
     }
 
 
+# Built problems, keyed by everything that changes them (model, grid, objective, limits,
+# comfort, options): a re-plan from another initial state reuses the compiled solver.
+_PROBLEMS: dict[tuple, _Problem] = {}
+_PROBLEMS_KEPT = 8
+WARM_STARTS = ("quintic", "last")
+
+
+@dataclass
+class _Problem:
+    """A built NLP whose parameter is the cable's initial state, with what the solve needs
+    and the last solution (for ``warm_start="last"``)."""
+
+    solver: ca.Function
+    nlp: dict[str, Any]
+    options: dict[str, Any]
+    start: list[float]
+    lbx: list[float]
+    ubx: list[float]
+    lbg: list[float]
+    ubg: list[float]
+    core: ca.MX
+    evaluate: ca.Function
+    amplification: ca.Function | None
+    comfort_info: dict[str, Any]
+    build: float
+    last: dict[str, np.ndarray] | None = None
+    warm_solver: ca.Function | None = None
+
+    def solve(self, cable0: np.ndarray, warm_start: str) -> tuple[dict, dict, bool]:
+        """IPOPT from the quintic (the cold solver) or from the last solution with its
+        multipliers (a second solver with IPOPT's warm-start options, built on first use);
+        the solution, IPOPT's stats and whether the warm start was used."""
+        if warm_start == "last" and self.last is not None:
+            if self.warm_solver is None:
+                options = {**self.options, **_WARM_OPTIONS}
+                self.warm_solver = ca.nlpsol("optimal_profile_warm", "ipopt", self.nlp, options)
+            solver, warm = self.warm_solver, True
+            guess = {"x0": self.last["x"], "lam_x0": self.last["lam_x"]}
+            guess["lam_g0"] = self.last["lam_g"]
+        else:
+            solver, warm, guess = self.solver, False, {"x0": self.start}
+        bounds = {"lbx": self.lbx, "ubx": self.ubx, "lbg": self.lbg, "ubg": self.ubg}
+        solution = solver(p=cable0, **guess, **bounds)
+        stats = solver.stats()
+        if stats["success"]:
+            self.last = {k: np.asarray(solution[k]).ravel() for k in ("x", "lam_x", "lam_g")}
+        return solution, stats, warm
+
+
+# IPOPT from a previous primal-dual solution: the start is kept (not pushed into the
+# interior) and the barrier starts small, so that a nearby optimum is reached in few steps.
+_WARM_OPTIONS = {
+    "ipopt.warm_start_init_point": "yes",
+    "ipopt.warm_start_bound_push": 1e-9,
+    "ipopt.warm_start_bound_frac": 1e-9,
+    "ipopt.warm_start_slack_bound_push": 1e-9,
+    "ipopt.warm_start_slack_bound_frac": 1e-9,
+    "ipopt.warm_start_mult_bound_push": 1e-9,
+    "ipopt.mu_init": 1e-6,
+}
+
+
+def _cable_start(
+    model: CableModel,
+    initial_state: MeasuredState | None,
+    objective: str,
+    comfort_weight: float,
+) -> tuple[np.ndarray, float]:
+    """The cable's initial state given to the NLP and the factor s it is scaled by. Default:
+    the system's disturbance (Eq. 62). A measured state must be in the NLP's model, at l0,
+    the car at rest. E(T) and ∫E dt are quadratic in the initial state, so their optimum does
+    not depend on its size: for those objectives (without ``comfort_weight``, which does not
+    scale) it is scaled to the energy of Eq. (62), s = √(E_62 / E), so that IPOPT's
+    tolerances mean the same for every state; the energies reported are unscaled (÷ s²)."""
+    e = model.system.elevator
+    l0 = e.initial_length_m
+    amplitude = model.system.disturbance.amplitude_m
+    reference = model.initial_state(l0, 0.0, quartic_disturbance(amplitude))
+    if initial_state is None:
+        return reference, 1.0
+    if not isinstance(initial_state, MeasuredState):
+        raise ParameterError(
+            "initial_state",
+            f"<{type(initial_state).__name__}>",
+            "must be a MeasuredState (planning.measured_state)",
+        )
+    if not initial_state.matches(model):
+        raise ParameterError(
+            "initial_state",
+            f"{initial_state.system_name}, {initial_state.basis} basis, n = {initial_state.modes}",
+            f"must be a state of the NLP's model ({model.name})",
+            "estimate it with the same system, basis and modes",
+        )
+    if initial_state.length_m != l0 or initial_state.car_speed_m_s != 0:
+        raise ParameterError(
+            "initial_state.length_m",
+            initial_state.length_m,
+            f"must be the departure, l0 = {l0:g} m with the car at rest: the NLP starts there",
+        )
+    if not initial_state.energy_J > 0:
+        raise ParameterError(
+            "initial_state.energy_J", initial_state.energy_J, "must be > 0: nothing to plan"
+        )
+    if objective not in ("final-energy", "integral") or comfort_weight:
+        return np.array(initial_state.state, dtype=float), 1.0
+    E_ref = float(model.energy(reference, [l0, 0.0, 0.0]))
+    scale = math.sqrt(E_ref / initial_state.energy_J)
+    return scale * np.array(initial_state.state, dtype=float), scale
+
+
 def optimize_profile(
     system: System,
     *,
@@ -272,6 +387,8 @@ def optimize_profile(
     print_level: int = 0,
     robust_metrics: bool = False,
     comfort: Comfort | None = None,
+    initial_state: MeasuredState | None = None,
+    warm_start: str = "quintic",
 ) -> OptimalResult:
     """A rest-to-rest profile over the system's travel that minimises ``objective``:
 
@@ -292,6 +409,13 @@ def optimize_profile(
     acceleration and the jerk's total variation (see the module's docstring); None leaves
     them free (research). T defaults to the quintic's flight time. Warm start: the quintic.
     A solve that IPOPT does not report as successful raises OptimizationError.
+
+    ``initial_state``: the cable's state at departure (:mod:`planning.measured_state`, in
+    this model's coordinates); default the system's disturbance (Eq. 62). It is a parameter
+    of the NLP: the problem is built once per process for everything else (model, grid,
+    objective, limits, comfort, options) and reused, ``build_time_s`` then 0.
+    ``warm_start``: ``quintic`` (default) or ``last``, the last solution of the same built
+    problem with its multipliers (the quintic when there is none).
     """
     e = system.elevator
     quintic = quintic_for(e)
@@ -299,7 +423,7 @@ def optimize_profile(
         quintic, objective, duration_s, max_jerk_m_s3, intervals, energy_max_J
     )
     model = CableModel(system, modes, basis)
-    N, n = intervals, model.n
+    N = intervals
     order = 4 if continuous_jerk else 3
     u_max = j_max
     if continuous_jerk:
@@ -312,19 +436,70 @@ def optimize_profile(
         )
     T_max = 1.5 * T_ref if objective == "min-time" else T_ref
     M = _substeps(model, T_max / N)
+    if warm_start not in WARM_STARTS:
+        raise ParameterError("warm_start", warm_start, "must be one of " + ", ".join(WARM_STARTS))
+    cable0, scale = _cable_start(model, initial_state, objective, comfort_weight)
+    setup = {
+        "system": system,
+        "quintic": quintic,
+        "objective": objective,
+        "model": model,
+        "order": order,
+        "u_max": u_max,
+        "j_max": j_max,
+        "T_ref": T_ref,
+        "T_max": T_max,
+        "M": M,
+        "energy_max_J": energy_max_J,
+        "comfort": comfort,
+        "comfort_weight": comfort_weight,
+        "robust_metrics": robust_metrics,
+        "max_iter": max_iter,
+        "print_level": print_level,
+        "N": N,
+    }
+    key = (model.key(), *(v for k, v in setup.items() if k not in ("system", "quintic", "model")))
+    problem = _PROBLEMS.get(key)
+    reused = problem is not None
+    if problem is None:
+        problem = _build_problem(**setup)
+        while len(_PROBLEMS) >= _PROBLEMS_KEPT:
+            _PROBLEMS.pop(next(iter(_PROBLEMS)))
+        _PROBLEMS[key] = problem
+    return _solve_problem(
+        problem, setup, cable0, scale, warm_start, initial_state, 0.0 if reused else problem.build
+    )
+
+
+def _build_problem(
+    *,
+    system: System,
+    quintic: PiecewiseProfile,
+    objective: str,
+    model: CableModel,
+    order: int,
+    u_max: float,
+    j_max: float,
+    T_ref: float,
+    T_max: float,
+    M: int,
+    energy_max_J: float | None,
+    comfort: Comfort | None,
+    comfort_weight: float,
+    robust_metrics: bool,
+    max_iter: int,
+    print_level: int,
+    N: int,
+) -> _Problem:
+    """The NLP of :func:`optimize_profile` with the cable's initial state as its parameter."""
+    e, n = system.elevator, model.n
     started = time.perf_counter()
     interval = _interval_function(model, M, order)
     U = ca.MX.sym("U", N)
     T = ca.MX.sym("T") if objective == "min-time" else ca.MX(T_ref)
     h = T / N
-    x0 = np.concatenate(
-        [
-            [0.0] * order,
-            model.initial_state(
-                e.initial_length_m, 0.0, quartic_disturbance(system.disturbance.amplitude_m)
-            ),
-        ]
-    )
+    cable0 = ca.MX.sym("cable0", 2 * n)  # the parameter: the cable's initial state
+    x0 = ca.vertcat(ca.DM.zeros(order), cable0)
     trajectory = interval.mapaccum("trajectory", N)(x0, U.T, ca.repmat(h, 1, N))
     energy = model.energy
     final = energy(trajectory[order:, -1], ca.DM([e.final_length_m, 0.0, 0.0]))
@@ -336,7 +511,7 @@ def optimize_profile(
     if objective == "robust":
         cost = amplification(U, T)[0]
     elif objective == "integral":
-        states = ca.horzcat(ca.DM(x0), trajectory)
+        states = ca.horzcat(x0, trajectory)
         ls = e.initial_length_m - ca.horzcat(*pos)
         vs, accs = -ca.horzcat(*vel), -ca.horzcat(*acc)
         Ek = energy.map(N + 1)(states[order:, :], ca.vertcat(ls, vs, accs))
@@ -407,14 +582,45 @@ def optimize_profile(
             "jerk_variation_bound_m_s3": extra.jerk_variation_bound_m_s3,
             "cruise_window_s": [cruise[0] * T_ref / N, cruise[-1] * T_ref / N],
         }
-    nlp = {"x": x, "f": cost, "g": ca.vertcat(*g)}
-    solver = ca.nlpsol("optimal_profile", "ipopt", nlp, _ipopt_options(max_iter, print_level))
-    evaluate = ca.Function("evaluate", [core], [final, cost])
+    nlp = {"x": x, "f": cost, "g": ca.vertcat(*g), "p": cable0}
+    options = _ipopt_options(max_iter, print_level)
+    solver = ca.nlpsol("optimal_profile", "ipopt", nlp, options)
+    evaluate = ca.Function("evaluate", [core, cable0], [final, cost])
     build = time.perf_counter() - started
+    return _Problem(
+        solver,
+        nlp,
+        options,
+        start,
+        lbx,
+        ubx,
+        lbg,
+        ubg,
+        core,
+        evaluate,
+        amplification,
+        comfort_info,
+        build,
+    )
+
+
+def _solve_problem(
+    problem: _Problem,
+    setup: dict[str, Any],
+    cable0: np.ndarray,
+    scale: float,
+    warm_start: str,
+    initial_state: MeasuredState | None,
+    build: float,
+) -> OptimalResult:
+    """Solve a built problem for one initial state and check and package the optimum."""
+    system, objective, model, order = (setup[k] for k in ("system", "objective", "model", "order"))
+    T_ref, j_max, N, M = (setup[k] for k in ("T_ref", "j_max", "N", "M"))
+    e, n, core, evaluate = system.elevator, model.n, problem.core, problem.evaluate
+    amplification, comfort_info = problem.amplification, problem.comfort_info
     started = time.perf_counter()
-    solution = solver(x0=start, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+    solution, stats, warmed = problem.solve(cable0, warm_start)
     solve = time.perf_counter() - started
-    stats = solver.stats()
     if not stats["success"]:
         hint = ""
         if "Infeasible" in stats["return_status"]:
@@ -443,10 +649,10 @@ def optimize_profile(
             "comfort": comfort_info or None,
         },
     )
-    E_opt, J = (float(v) for v in evaluate(xs[: core.numel()]))
+    E_opt, J = (float(v) / scale**2 for v in evaluate(xs[: core.numel()], cable0))
     warm = _warm_start(system, N, T_ref, order=order)
     quintic_start = warm if objective != "min-time" else np.r_[warm, T_ref]
-    E_q = float(evaluate(quintic_start)[0])
+    E_q = float(evaluate(quintic_start, cable0)[0]) / scale**2
     robust = {}
     if amplification is not None:
         for label, controls, duration in (
@@ -477,7 +683,10 @@ def optimize_profile(
             "duration_s": T_opt,
             "amplification": robust,
             "comfort": comfort_info or None,
+            "build_reused": build == 0.0,
+            "warm_start": "last" if warmed else "quintic",
         },
+        initial_state=initial_state,
     )
 
 
@@ -630,6 +839,8 @@ def verify_optimal(
 ) -> dict[str, Any]:
     """Simulate the optimal profile and the quintic of the same system again with CVODES
     (default: twice the NLP's modes) and check the limits on the exact polynomial pieces.
+    Both start from the state the profile was planned for (``result.initial_state``, its
+    field y(x, 0), y_t(x, 0) projected on the finer model; default Eq. 62).
 
     Returns the residual energies and the gain over the quintic in the NLP's model and in
     the re-simulation (the gain at more modes is the one to trust), and the ride quality
@@ -644,6 +855,13 @@ def verify_optimal(
     basis = result.profile.info.get("basis", "clamped")
     quintic = quintic_for(e)
     energies = {}
+    measured = result.initial_state
+    start = {}
+    if measured is not None:
+        start = {
+            "initial_displacement": measured.displacement,
+            "initial_velocity": measured.velocity,
+        }
     for name, profile in (("optimal", result.profile), ("quintic", quintic)):
         end = max(profile.end_time_s, result.profile.end_time_s)
         r = simulate(
@@ -653,6 +871,7 @@ def verify_optimal(
             modes=modes,
             basis=basis,
             intervals=400,
+            **start,
         )
         energies[name] = float(r.energy_J[-1])
     prof = result.profile

@@ -603,6 +603,20 @@ class CableModel:
         """Natural frequencies of the model at a fixed length and rest [Hz]: the eigenvalues
         of K/ρ (uniform T = ``tension_N`` and no gravity when given, else the tension law
         with gravity)."""
+        omega2 = np.linalg.eigvalsh(self._frozen_stiffness(length_m, tension_N))
+        return np.sqrt(np.abs(omega2)) / (2 * np.pi)
+
+    def frozen_modes(
+        self, length_m: float, *, tension_N: float | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The natural frequencies [Hz] of :meth:`frozen_frequencies_Hz` and the modal
+        vectors in q as columns, lowest first; orthonormal, since the basis is orthonormal
+        and the mass is ρ I."""
+        omega2, vectors = np.linalg.eigh(self._frozen_stiffness(length_m, tension_N))
+        return np.sqrt(np.abs(omega2)) / (2 * np.pi), vectors
+
+    def _frozen_stiffness(self, length_m: float, tension_N: float | None) -> np.ndarray:
+        """K/ρ at a fixed length and rest, symmetrised (at rest c_G = c_H = c_I = c_C = 0)."""
         l = float(length_m)
         if tension_N is None:
             c = self.coefficients(l, 0.0, 0.0)
@@ -621,5 +635,4 @@ class CableModel:
         K = sum(
             ck * self.matrix(m) for ck, (_, m, v) in zip(c, COEFFICIENTS, strict=True) if v == "q"
         )
-        omega2 = np.linalg.eigvalsh(0.5 * (K + K.T))  # at rest c_G = c_H = c_I = c_C = 0
-        return np.sqrt(np.abs(omega2)) / (2 * np.pi)
+        return 0.5 * (K + K.T)
