@@ -351,6 +351,19 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
     system = case.target(args.target)
     if args.output:
         check_writable(args.output, force=args.force)
+    measured = None
+    if args.initial_state:
+        from hoistcable.planning.measured_state import measured_state_from_file
+        from hoistcable.symbolic.cable import CableModel
+
+        if args.structured:
+            raise ParameterError("--initial-state", args.initial_state, "not with --structured")
+        model = CableModel(system, args.modes, args.basis)
+        measured = measured_state_from_file(
+            model, args.initial_state, modes_estimated=args.estimate_modes
+        )
+        if not args.json:
+            _progress(f"initial state from {args.initial_state}: {measured.note}")
     if not args.json:
         _progress(
             f"optimizing ({args.objective}, n = {args.modes}, N = {args.intervals}); IPOPT follows"
@@ -365,19 +378,6 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
         "max_jerk_m_s3": args.max_jerk,
         "print_level": 0 if args.json else 5,
     }
-    measured = None
-    if args.initial_state:
-        from hoistcable.planning.measured_state import measured_state_from_file
-        from hoistcable.symbolic.cable import CableModel
-
-        if args.structured:
-            raise ParameterError("--initial-state", args.initial_state, "not with --structured")
-        model = CableModel(system, args.modes, args.basis)
-        measured = measured_state_from_file(
-            model, args.initial_state, modes_estimated=args.estimate_modes
-        )
-        if not args.json:
-            _progress(f"initial state from {args.initial_state}: {measured.note}")
     if args.structured:
         from hoistcable.planning.structured import optimize_structured
 

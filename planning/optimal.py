@@ -33,6 +33,7 @@ control a'' = snap, so samples with the margin s_max Δ²/8 as for the limits be
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import asdict, dataclass, field
@@ -57,7 +58,9 @@ __all__ = [
     "Comfort",
     "OptimalResult",
     "OptimizationError",
+    "PlanFamily",
     "optimize_profile",
+    "plan_family",
     "verify_optimal",
 ]
 
@@ -894,3 +897,87 @@ def verify_optimal(
         "ride_quality": asdict(ride_quality(prof)),
         "quintic_ride_quality": asdict(ride_quality(quintic)),
     }
+
+
+@dataclass(frozen=True)
+class PlanFamily:
+    """Optimal profiles planned once for a few initial states (and the quintic on the NLP's
+    grid), from which a plan for any other state is chosen in a millisecond.
+
+    For a given profile the cable's equations are linear in its state, so E(T) is a
+    quadratic form of the initial state x0: E_i(x0) = ½ zᵀ A_i z with z = W0^(1/2) x0 and
+    A_i the amplification matrix of the robust objective for member i. :meth:`plan`
+    evaluates every member's E(T) for the new state exactly (in the NLP's model, without a
+    simulation) and returns the best; the quintic is a member, so the choice is never worse
+    than it. It is the best of the family, not the optimum for the state: its gain is at
+    most the NLP's (``benchmarks/RESULTS.md`` measures the difference)."""
+
+    names: tuple[str, ...]
+    members: tuple[OptimalResult, ...]
+    matrices: np.ndarray  # (members, 2n, 2n): A_i
+    root: np.ndarray  # W0^(1/2)
+    model: CableModel
+    quintic: str = "quintic"
+
+    def plan(self, initial_state: MeasuredState) -> OptimalResult:
+        """The member with the least E(T) for ``initial_state`` (an OptimalResult whose
+        ``status`` names it, ``iterations`` 0, ``solve_time_s`` the time of the choice)."""
+        started = time.perf_counter()
+        x0, scale = _cable_start(self.model, initial_state, "final-energy", 0.0)
+        z = self.root @ x0
+        energies = 0.5 * np.einsum("i,mij,j->m", z, self.matrices, z) / scale**2
+        best = int(np.argmin(energies))
+        chosen = self.members[best]
+        E_q = float(energies[self.names.index(self.quintic)])
+        info = {
+            **chosen.info,
+            "family": dict(zip(self.names, (float(E) for E in energies), strict=True)),
+            "build_reused": True,
+        }
+        return dataclasses.replace(
+            chosen,
+            status=f"family member {self.names[best]!r}",
+            iterations=0,
+            solve_time_s=time.perf_counter() - started,
+            build_time_s=0.0,
+            residual_energy_nlp_J=float(energies[best]),
+            quintic_residual_energy_nlp_J=E_q,
+            objective_value=float(energies[best]),
+            info=info,
+            initial_state=initial_state,
+        )
+
+
+def plan_family(system: System, states: dict[str, MeasuredState], **settings: Any) -> PlanFamily:
+    """The :class:`PlanFamily` of the final-energy optima of :func:`optimize_profile` for
+    each of ``states`` (name -> state) under ``settings`` (its keyword arguments, jerk
+    control), and the quintic."""
+    if settings.get("objective", "final-energy") != "final-energy":
+        raise ParameterError("objective", settings["objective"], "must be 'final-energy' here")
+    if settings.get("continuous_jerk"):
+        raise ParameterError("continuous_jerk", True, "must be False here (jerk control)")
+    if not states or "quintic" in states:
+        raise ParameterError("states", sorted(states), "must name one state or more, not 'quintic'")
+    results = {
+        name: optimize_profile(system, initial_state=s, **settings) for name, s in states.items()
+    }
+    first = next(iter(results.values()))
+    model = next(iter(states.values())).model
+    N, order, T = first.intervals, 3, first.profile.duration_s
+    warm = np.clip(
+        _warm_start(system, N, T), -first.info["max_jerk_m_s3"], first.info["max_jerk_m_s3"]
+    )
+    quintic_profile = _profile_from_controls(
+        warm, T, order, {**first.profile.info, "planner": "quintic on the NLP's grid"}
+    )
+    results["quintic"] = dataclasses.replace(first, profile=quintic_profile, status="quintic")
+    interval = _interval_function(model, first.substeps, order)
+    amplification = _amplification_function(model, interval, N, order)
+    matrices = []
+    for result in results.values():
+        u = result.profile.coefficients[:, order] * math.factorial(order)
+        matrices.append(np.array(amplification(u, T)[1]))
+    W0 = _energy_weights(model)[0]
+    values, vectors = np.linalg.eigh(W0)
+    root = vectors @ np.diag(values**0.5) @ vectors.T
+    return PlanFamily(tuple(results), tuple(results.values()), np.array(matrices), root, model)
