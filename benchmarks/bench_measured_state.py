@@ -2,6 +2,9 @@
 comfort on. The first plan of the run (build and solve, from the quintic) is the baseline;
 then the same built problem plans for other measured states, warm-started from the quintic
 and from the last solution. Each state is estimated from displacements at three points.
+Last, a family of optima planned once for the lowest three natural modes alone (and the
+quintic) chooses a plan for each state from the exact E(T) of each member; its gain is set
+beside the NLP optimum's for the same state.
 
     .venv/bin/python benchmarks/bench_measured_state.py [--modes 12] [--intervals 40]
 """
@@ -13,8 +16,8 @@ import time
 
 import numpy as np
 
-from hoistcable.planning.measured_state import RopeMeasurement, estimate_modal_state
-from hoistcable.planning.optimal import COMFORT, optimize_profile
+from hoistcable.planning.measured_state import RopeMeasurement, estimate_modal_state, modal_state
+from hoistcable.planning.optimal import COMFORT, optimize_profile, plan_family
 from hoistcable.symbolic import paper_case
 from hoistcable.symbolic.cable import CableModel
 from hoistcable.symbolic.simulation import quartic_disturbance
@@ -25,6 +28,7 @@ def main() -> None:
     parser.add_argument("--modes", type=int, default=12)
     parser.add_argument("--intervals", type=int, default=40)
     parser.add_argument("--max-iter", type=int, default=300)
+    parser.add_argument("--warm-last", action="store_true", help="also warm-start from the last")
     args = parser.parse_args()
     system = paper_case().prototype
     l0 = system.elevator.initial_length_m
@@ -56,17 +60,37 @@ def main() -> None:
         f"{'state':22s} {'warm start':10s} {'build [s]':>9s} {'solve [s]':>9s} {'wall [s]':>9s} "
         f"{'iter':>5s} {'cond':>6s} {'gain NLP':>9s}"
     )
-    plans = [(name, "quintic") for name in states] + [(name, "last") for name in states]
+    plans = [(name, "quintic") for name in states]
+    plans += [(name, "last") for name in states] if args.warm_last else []
     baseline = None
+    gains = {}
     for name, warm in plans:
         started = time.perf_counter()
         r = optimize_profile(system, initial_state=states[name], warm_start=warm, **common)
         wall = time.perf_counter() - started
         baseline = baseline or wall
+        gains.setdefault(name, r.summary()["gain_nlp_percent"])
         print(
             f"{name:22s} {r.info['warm_start']:10s} {r.build_time_s:9.2f} {r.solve_time_s:9.2f} "
             f"{wall:9.2f} {r.iterations:5d} {states[name].condition_number:6.2f} "
             f"{r.summary()['gain_nlp_percent']:8.2f} %  ({wall / baseline:.2f} of the cold plan)",
+            flush=True,
+        )
+    V = model.frozen_modes(l0)[1]
+    members = {f"mode {i + 1}": modal_state(model, 0.01 * V[:, i]) for i in range(3)}
+    started = time.perf_counter()
+    family = plan_family(system, members, **common)
+    print(f"family of {len(family.names)} built in {time.perf_counter() - started:.1f} s")
+    print(f"{'state':22s} {'choice':10s} {'plan [s]':>9s} {'gain family':>11s} {'gain NLP':>9s}")
+    for name, state in states.items():
+        started = time.perf_counter()
+        r = family.plan(state)
+        wall = time.perf_counter() - started
+        choice = r.status.removeprefix("family member ").strip("'")
+        print(
+            f"{name:22s} {choice:10s} {wall:9.4f} "
+            f"{r.summary()['gain_nlp_percent']:10.2f} % {gains[name]:8.2f} %  "
+            f"({wall / baseline:.1e} of the cold plan)",
             flush=True,
         )
 

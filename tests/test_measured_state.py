@@ -152,7 +152,8 @@ def test_planned_gain_holds_at_twice_the_resolution(case, model):
     # a known state in the lowest three modes, estimated from three points, planned with
     # comfort on the layered basis n = 12 and re-simulated at n = 24 (Gauss method at its
     # default step, 8 times finer than the NLP's): the gain over the quintic for that state
-    # within 2 percentage points (the goal)
+    # within 2 percentage points (the goal), and still a gain (measured: 1.53 % planned,
+    # 0.68 % re-simulated)
     system = case.prototype
     l0 = system.elevator.initial_length_m
     truth = modal_state(model, _known_state(model, [0.02, -0.01, 0.006])[2])
@@ -163,6 +164,7 @@ def test_planned_gain_holds_at_twice_the_resolution(case, model):
     check = verify_optimal(result, system, modes=24)
     assert check["gain_nlp_percent"] > 0
     assert abs(check["gain_percent"] - check["gain_nlp_percent"]) <= 2.0
+    assert check["gain_percent"] > 0
     assert result.summary()["initial_state"]["condition_number"] == estimate.condition_number
 
 
