@@ -1,33 +1,83 @@
 """The reproduction table: every number the paper prints, beside the project's own value.
 
 A row holds the paper's value as printed and a function that computes the project's value
-from a :class:`~symbolic.parameters.Case` when the table is built, never a typed-in
+from the :class:`Inputs` of the table (the case, and the Fig. 6 comparison through a hook
+that a caller who already has it can fill) when the table is built, never a typed-in
 result. The printed precision (half a unit of the last printed digit) decides whether the
 two agree; a row that does not agree carries a note that explains why, backed by a
-computation where one exists.
+computation where one exists. Every number in a note is computed from the case or is a
+value the paper prints, named as the paper's.
+
+The rows are of the paper's case: for another case (``--config``) the table says so, and a
+row compares the paper's printed value with that case's, where differences are expected.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from decimal import Decimal
 
+from hoistcable.analysis.comparison import Comparison, compare_model_with_prototype
+from hoistcable.symbolic.config import paper_case
 from hoistcable.symbolic.parameters import Case
 
 __all__ = [
+    "NOT_PAPER_CASE",
+    "Inputs",
     "Row",
     "RowResult",
     "build_table",
     "format_markdown",
     "format_text",
+    "inputs_for",
+    "is_paper_case",
     "printed_tolerance",
     "register",
 ]
 
-Compute = Callable[[Case], float]
-Note = str | Callable[[Case], str]
+ComparisonSource = Callable[[int], Comparison]
+
+NOT_PAPER_CASE = (
+    "This is not the paper's case: the rows compare the paper's printed values with this "
+    "case, so differences are expected."
+)
+
+
+_paper_case = functools.cache(paper_case)
+
+
+def is_paper_case(case: Case) -> bool:
+    """Whether ``case`` holds the paper's prototype and model (its name aside)."""
+    paper = _paper_case()
+    return case.prototype == paper.prototype and case.model == paper.model
+
+
+@dataclass(frozen=True)
+class Inputs:
+    """What the rows compute from: the case, and the Fig. 6 comparison of its model with its
+    prototype at a number of modes (memoised for one table)."""
+
+    case: Case
+    comparison: ComparisonSource
+
+
+def inputs_for(case: Case, comparison: ComparisonSource | None = None) -> Inputs:
+    """The inputs of a table for ``case``; ``comparison(modes)`` defaults to
+    :func:`~analysis.comparison.compare_model_with_prototype` of the case, and each number of
+    modes is computed at most once."""
+    if comparison is None:
+
+        def comparison(modes: int) -> Comparison:
+            return compare_model_with_prototype(case, modes=modes)
+
+    return Inputs(case, functools.cache(comparison))
+
+
+Compute = Callable[[Inputs], float]
+Note = str | Callable[[Inputs], str]
 
 
 def printed_tolerance(text: str) -> float:
@@ -75,9 +125,11 @@ class RowResult:
     rel_diff: float
     within_precision: bool
     note: str
+    paper_case: bool = True
 
     def as_dict(self) -> dict[str, object]:
-        """Plain data; a relative difference to a printed zero is null (JSON has no inf)."""
+        """Plain data; a relative difference to a printed zero is null (JSON has no inf).
+        ``paper_case`` is false when the row's value is of a case other than the paper's."""
         return {
             "source": self.source,
             "quantity": self.quantity,
@@ -87,6 +139,7 @@ class RowResult:
             "rel_diff": self.rel_diff if math.isfinite(self.rel_diff) else None,
             "within_precision": self.within_precision,
             "note": self.note,
+            "paper_case": self.paper_case,
         }
 
 
@@ -106,24 +159,56 @@ def all_rows() -> list[Row]:
     return [row for section in _SECTIONS for row in section()]
 
 
-def evaluate(row: Row, case: Case) -> RowResult:
-    value = float(row.compute(case))
-    paper = row.paper_value
-    rel_diff = (value - paper) / abs(paper) if paper != 0 else math.inf
-    within = abs(value - paper) <= row.printed_tolerance * (1 + 1e-9)
-    note = row.note(case) if callable(row.note) else row.note
+def _evaluate(row: Row, inputs: Inputs, paper: bool) -> RowResult:
+    value = float(row.compute(inputs))
+    printed = row.paper_value
+    rel_diff = (value - printed) / abs(printed) if printed != 0 else math.inf
+    within = abs(value - printed) <= row.printed_tolerance * (1 + 1e-9)
+    note = row.note(inputs) if callable(row.note) else row.note
     return RowResult(
-        row.source, row.quantity, row.unit, paper, row.paper, value, rel_diff, within, note
+        row.source,
+        row.quantity,
+        row.unit,
+        printed,
+        row.paper,
+        value,
+        rel_diff,
+        within,
+        note,
+        paper,
     )
 
 
-def build_table(case: Case, rows: Iterable[Row] | None = None) -> list[RowResult]:
-    """Evaluate every row (or the given ones) for ``case``."""
-    return [evaluate(row, case) for row in (all_rows() if rows is None else rows)]
+def evaluate(row: Row, case: Case, *, comparison: ComparisonSource | None = None) -> RowResult:
+    """One row for ``case`` (``comparison`` as in :func:`build_table`)."""
+    return _evaluate(row, inputs_for(case, comparison), is_paper_case(case))
+
+
+def build_table(
+    case: Case,
+    rows: Iterable[Row] | None = None,
+    *,
+    comparison: ComparisonSource | None = None,
+) -> list[RowResult]:
+    """Evaluate every row (or the given ones) for ``case``.
+
+    ``comparison(modes)`` gives the Fig. 6 comparison (:class:`~analysis.comparison.Comparison`)
+    at ``modes`` modes for the rows that need one; by default it is computed by
+    :func:`~analysis.comparison.compare_model_with_prototype`, once per number of modes. A
+    caller that already has the comparisons passes them here so that they are not computed
+    again.
+    """
+    inputs = inputs_for(case, comparison)
+    paper = is_paper_case(case)
+    return [_evaluate(row, inputs, paper) for row in (all_rows() if rows is None else rows)]
 
 
 def _value_text(result: RowResult) -> str:
     return f"{result.value:.4g}" if abs(result.value) < 1e4 else f"{result.value:.6g}"
+
+
+def _is_paper(results: list[RowResult]) -> bool:
+    return all(r.paper_case for r in results)
 
 
 def _status(result: RowResult) -> str:
@@ -151,6 +236,8 @@ def format_text(results: list[RowResult]) -> str:
         for row in [header, *lines]
     ]
     out.insert(1, "  ".join("-" * w for w in widths))
+    if not _is_paper(results):
+        out.insert(0, NOT_PAPER_CASE + "\n")
     agree = sum(r.within_precision for r in results)
     out.append(f"\n{agree} of {len(results)} printed values reproduced to the printed precision.")
     notes = [(i, r) for i, r in enumerate(results, 1) if r.note]
@@ -161,8 +248,10 @@ def format_text(results: list[RowResult]) -> str:
 
 
 def format_markdown(results: list[RowResult]) -> str:
-    """A Markdown table with a note column."""
-    out = [
+    """A Markdown table with a note column (after a line that says so when the case is not
+    the paper's)."""
+    out = [] if _is_paper(results) else [NOT_PAPER_CASE, ""]
+    out += [
         "| source | quantity | unit | paper | project | rel. diff | note |",
         "|---|---|---|---:|---:|---:|---|",
     ]

@@ -23,6 +23,7 @@ def test_reproduce_formats(capsys):
     assert main(["reproduce", "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)
     assert any(r["quantity"].startswith("Π7p") for r in rows)
+    assert all(r["paper_case"] for r in rows)  # no --config: the paper's case
     assert main(["reproduce", "--markdown"]) == 0
     assert capsys.readouterr().out.startswith("| source |")
     assert main(["reproduce"]) == 0

@@ -2,11 +2,20 @@
 and every value comes from a computation on the case."""
 
 import dataclasses
+import functools
 
 import pytest
 
+from hoistcable.analysis.comparison import compare_model_with_prototype
 from hoistcable.analysis.reproduction import all_rows, build_table, evaluate, printed_tolerance
+from hoistcable.symbolic.config import paper_case
 from hoistcable.symbolic.parameters import Case, System
+
+
+@functools.cache
+def paper_comparison(modes: int):
+    """The paper case's Fig. 6 comparison, computed once for the rows of this module."""
+    return compare_model_with_prototype(paper_case(), modes=modes)
 
 
 def perturbed(case: Case) -> Case:
@@ -39,7 +48,7 @@ def test_rows_are_unique_and_complete():
 
 @pytest.mark.parametrize("row", ROWS, ids=lambda r: f"{r.source}: {r.quantity}")
 def test_row_agrees_or_explains(case, row):
-    result = evaluate(row, case)
+    result = evaluate(row, case, comparison=paper_comparison)
     if not result.within_precision:
         assert len(result.note) > 40, f"{row.quantity}: differs {result.rel_diff:+.2%} with no note"
 
@@ -47,7 +56,7 @@ def test_row_agrees_or_explains(case, row):
 @pytest.mark.parametrize("row", ROWS, ids=lambda r: f"{r.source}: {r.quantity}")
 def test_row_value_is_computed_from_the_case(case, row):
     assert isinstance(case.prototype, System)
-    here = evaluate(row, case).value
+    here = evaluate(row, case, comparison=paper_comparison).value
     there = evaluate(row, perturbed(case)).value
     if row.paper_value == 0:
         # A printed zero that the equations make exactly zero (C3 = 0 by Eq. 45, the start

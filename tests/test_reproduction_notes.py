@@ -1,0 +1,152 @@
+"""The reproduction table for a case other than the paper's: its notes are computed from
+that case, the table says it is not the paper's, and the Fig. 6 comparison comes through the
+caller's hook."""
+
+import json
+import math
+
+import pytest
+
+from hoistcable.analysis.cli import main
+from hoistcable.analysis.comparison import compare_model_with_prototype
+from hoistcable.analysis.reproduction import (
+    NOT_PAPER_CASE,
+    all_rows,
+    build_table,
+    format_markdown,
+    format_text,
+)
+from hoistcable.symbolic.config import _builtin_case_table, case_from_mapping, load_case
+
+# A taller prototype (l0p 171 -> 181 m, so a 160 m travel), a heavier car (756 -> 800 kg)
+# and a larger model pulley (65 -> 66 mm).
+CHANGES = {
+    "base": "paper",
+    "prototype": {"elevator": {"initial_length_m": 181.0, "car_mass_kg": 800.0}},
+    "model": {"drive": {"pulley_diameter_m": 0.066}},
+}
+CONFIG = """base = "paper"
+[prototype.elevator]
+initial_length_m = 181.0
+car_mass_kg = 800.0
+[model.drive]
+pulley_diameter_m = 0.066
+"""
+
+
+@pytest.fixture(scope="module")
+def taller():
+    return case_from_mapping(CHANGES, name="taller")
+
+
+@pytest.fixture(scope="module")
+def cheap(taller):
+    # A coarse comparison (4 modes, 100 intervals) stands in for n = 30 and 60: the notes
+    # must show whatever the hook gives, so its accuracy does not matter here.
+    return compare_model_with_prototype(taller, modes=4, intervals=100)
+
+
+@pytest.fixture(scope="module")
+def notes(taller, cheap):
+    rows = build_table(taller, comparison=lambda modes: cheap)
+    return {r.quantity: r.note for r in rows}, rows
+
+
+def test_notes_carry_the_cases_numbers(notes):
+    by_quantity, _ = notes
+    # Π9p = m_e/(l0 ρ) with the case's 800 kg and 181 m, computed here by hand.
+    pi9 = by_quantity["Π9p = m_e/(l0 ρ)"]
+    assert f"800/(181 x 1.005) = {800 / (181 * 1.005):.3f}" in pi9
+    assert "756" not in pi9 and "171" not in pi9
+    # T0p = m_ep g: the case's car weight, and the g that the paper's printed 7414 N implies.
+    weight = by_quantity["T0p = m_ep g"]
+    assert f"800 kg x 9.81 m/s^2 = {800 * 9.81:.1f} N" in weight
+    assert f"g = {7414 / 800:.4f} m/s^2" in weight
+    # The travel ratio of Table 6's inputs: the model's 2.2 m over the case's 160 m.
+    inputs = by_quantity["Table 6 inputs: v_maxm that reproduces the printed C4, C5"]
+    assert f"2.2/160 = {2.2 / 160:.6f}" in inputs
+    assert "2.2/150" not in inputs and "143.9" not in inputs
+    # The model's car speeds at 1120 and 1050 rpm with the 66 mm pulley, v = π D n/60.
+    speed = by_quantity["car speed at 1120 rpm, 65 mm pulley"]
+    assert f"{math.pi * 0.066 * 1120 / 60:.3f} and {math.pi * 0.066 * 1050 / 60:.3f} m/s" in speed
+    # The printed 3.76 and 3.53 m/s imply 64.12-64.20 mm (± half the last digit): its middle
+    # is (1 - 64.16/66) = 2.8 % below the case's pulley, not the paper case's 1.3 %.
+    lo = max((3.76 - 0.005) * 60 / (math.pi * 1120), (3.53 - 0.005) * 60 / (math.pi * 1050))
+    hi = min((3.76 + 0.005) * 60 / (math.pi * 1120), (3.53 + 0.005) * 60 / (math.pi * 1050))
+    assert f"about {100 * (1 - 0.5 * (lo + hi) / 0.066):.1f} % less than 66 mm" in speed
+    # T1a at t1: the cable above the car is the case's 181 m less the 0.2 m travelled.
+    t1a = by_quantity["T1a at maximum acceleration, t = 1.33 s"]
+    assert "181 − 0.2 m" in t1a and "171" not in t1a
+
+
+def test_epsilon_row_uses_the_hook(taller, cheap, notes):
+    by_quantity, rows = notes
+    row = next(r for r in rows if r.source == "Sec. 7, Eq. (64)")
+    assert row.value == cheap.energy_error_percent
+    assert f"{cheap.energy_error_percent:.2f} %" in by_quantity[row.quantity]
+
+
+def test_comparison_hook_is_called_once_per_modes(case):
+    calls = []
+    coarse = compare_model_with_prototype(case, modes=4, intervals=100)
+
+    def source(modes):
+        calls.append(modes)
+        return coarse
+
+    epsilon = [r for r in all_rows() if r.source == "Sec. 7, Eq. (64)"]
+    (result,) = build_table(case, epsilon, comparison=source)
+    # the row's value (n = 30) and its note (n = 30 and 60) ask twice for n = 30: one call
+    assert sorted(calls) == [30, 60]
+    assert result.value == coarse.energy_error_percent
+
+
+def test_table_says_the_case_is_not_the_papers(notes, case):
+    _, rows = notes
+    assert not any(r.paper_case for r in rows)
+    assert all(r.as_dict()["paper_case"] is False for r in rows)
+    assert format_text(rows).startswith(NOT_PAPER_CASE)
+    assert format_markdown(rows).startswith(NOT_PAPER_CASE)
+    paper = build_table(case, [r for r in all_rows() if r.source == "Eq. (9)"])
+    assert all(r.paper_case for r in paper)
+    assert NOT_PAPER_CASE not in format_text(paper) + format_markdown(paper)
+    assert format_markdown(paper).startswith("| source |")
+
+
+def test_a_name_alone_keeps_the_papers_case(tmp_path):
+    # a config that changes nothing is the paper's case under another name
+    path = tmp_path / "same.toml"
+    path.write_text('base = "paper"\n')
+    rows = [r for r in all_rows() if r.source == "Eq. (9)"]
+    assert all(r.paper_case for r in build_table(load_case(path), rows))
+
+
+@pytest.mark.slow
+def test_reproduce_json_says_the_case_is_not_the_papers(tmp_path, capsys):
+    path = tmp_path / "taller.toml"
+    path.write_text(CONFIG)
+    assert main(["reproduce", "--json", "--config", str(path)]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert rows and all(r["paper_case"] is False for r in rows)
+
+
+def _without(table: str, tmp_path) -> str:
+    """The paper's case written out in full, without ``[table]``."""
+    lines = []
+    for target, tables in _builtin_case_table("paper").items():
+        for name, values in tables.items():
+            if f"{target}.{name}" == table:
+                continue
+            lines.append(f"[{target}.{name}]")
+            lines += [f"{key} = {value!r}" for key, value in values.items()]
+    path = tmp_path / "own.toml"
+    path.write_text("\n".join(lines) + "\n")
+    return str(path)
+
+
+@pytest.mark.parametrize("table", ["model.drive", "model.band", "model.band_loop"])
+def test_a_missing_table_is_one_line_naming_it(table, tmp_path, capsys):
+    assert main(["reproduce", "--config", _without(table, tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1
+    assert err[0].startswith(f"hoistcable: error: {table} = ") and f"[{table}]" in err[0]
