@@ -11,6 +11,7 @@ import functools
 import math
 from collections.abc import Callable, Iterator
 from decimal import Decimal
+from typing import Any
 
 import numpy as np
 
@@ -36,8 +37,10 @@ from hoistcable.symbolic.tension import BandLoopTensions
 PRINTED_T0P = "7414"  # Table 1, N
 PRINTED_PI8 = "0.2"  # Eq. (9)
 PRINTED_PI9 = "5.0"  # Eq. (9)
-PRINTED_SPEEDS = {"1120": "3.76", "1050": "3.53"}  # Sec. 4: motor rpm -> car speed, m/s
+# Sec. 4: the motor's limit and working speeds (rpm) -> the car speeds (m/s)
+PRINTED_SPEEDS = {"1120": "3.76", "1050": "3.53"}
 PRINTED_T0M = "144"  # Eq. (14), N
+PRINTED_EI_M = "1.20e-2"  # Eq. (10), (EI)m in N m^2
 PRINTED_JERK_LIMIT = "1.5"  # Sec. 1, the industry's peak jerk, m/s^3
 PRINTED_EPSILON = "9.2"  # Sec. 7, Eq. (64), %
 PAPER_MODES = 30  # Sec. 7: the paper's number of modes n
@@ -46,7 +49,7 @@ FINER_MODES = 60  # the ε row's note: ε at twice the paper's n
 CARBON_STEEL_DENSITY_KG_M3 = 7850.0
 
 
-def _table(case: Case, target: str, name: str, needed_by: str) -> object:
+def _table(case: Case, target: str, name: str, needed_by: str) -> Any:
     """The table ``[target.name]`` of the case, or a ParameterError naming it."""
     value = getattr(case.target(target), name)
     if value is None:
@@ -60,15 +63,15 @@ def _table(case: Case, target: str, name: str, needed_by: str) -> object:
 
 
 def _drive(case: Case) -> Drive:
-    return _table(case, "model", "drive", "the model's drive (Sec. 4, Table 6)")  # type: ignore[return-value]
+    return _table(case, "model", "drive", "the model's drive (Sec. 4, Table 6)")
 
 
 def _band(case: Case) -> Band:
-    return _table(case, "model", "band", "the model's band (Sec. 4, Eq. 10)")  # type: ignore[return-value]
+    return _table(case, "model", "band", "the model's band (Sec. 4, Eq. 10)")
 
 
 def _band_loop(case: Case) -> BandLoop:
-    return _table(case, "model", "band_loop", "the model's band loop (Sec. 5.2)")  # type: ignore[return-value]
+    return _table(case, "model", "band_loop", "the model's band loop (Sec. 5.2)")
 
 
 # -- how a printed number follows from a computed one --------------------------------------
@@ -111,10 +114,17 @@ def _printing(value: float, printed: str, unit: str = "") -> str:
     if how == "rounded":
         return f"{shown}, printed {printed} (rounded)"
     if how is not None:
-        return (
-            f"{shown}, printed {printed}: the paper {how.replace('ed', 's', 1)} ({rounded} rounded)"
-        )
+        verb = {"truncated": "truncates", "rounded up": "rounds up"}[how]
+        return f"{shown}, printed {printed}: the paper {verb} ({rounded} rounded)"
     return f"{shown}, which neither rounds nor truncates to the paper's {printed}"
+
+
+def _printed_note(
+    lead: Callable[[Inputs], str], compute: Callable[[Inputs], float], printed: str, unit: str
+) -> Callable[[Inputs], str]:
+    """A note: ``lead``, then the row's value beside the paper's printed one and how the one
+    gives the other."""
+    return lambda i: f"{lead(i)}{_printing(compute(i), printed, ' ' + unit)}."
 
 
 def _diameter_interval(drive: Drive) -> tuple[float, float]:
@@ -179,7 +189,7 @@ def _band_note(inputs: Inputs) -> str:
     band = _band(inputs.case)
     rho = inputs.case.model.elevator.linear_density_kg_m
     density = rho / band.linear_density_kg_m(1.0)
-    agrees = "Agrees. " if _agrees(band.bending_stiffness_N_m2, "1.20e-2") else ""
+    agrees = "Agrees. " if _agrees(band.bending_stiffness_N_m2, PRINTED_EI_M) else ""
     steel = (
         "close to"
         if abs(density / CARBON_STEEL_DENSITY_KG_M3 - 1) < 0.01
@@ -243,10 +253,14 @@ def _acceleration_note(inputs: Inputs) -> str:
     )
 
 
-def _sheave_tension_note(inputs: Inputs) -> str:
+def _sheave_tension(inputs: Inputs) -> float:
     p = inputs.case.prototype.elevator
-    total = p.nominal_tension_N + _weight_N(p)
-    return f"{p.nominal_tension_N:g} N + {_weight_N(p):.2f} N = {_printing(total, '9099', ' N')}."
+    return p.nominal_tension_N + _weight_N(p)
+
+
+def _sheave_tension_lead(inputs: Inputs) -> str:
+    p = inputs.case.prototype.elevator
+    return f"{p.nominal_tension_N:g} N + {_weight_N(p):.2f} N = "
 
 
 @register
@@ -258,6 +272,8 @@ def secs_2_to_4() -> Iterator[Row]:
 
     def model(i: Inputs) -> Elevator:
         return i.case.model.elevator
+
+    limit_rpm, working_rpm = PRINTED_SPEEDS
 
     yield Row(
         "Sec. 2, Table 1",
@@ -275,7 +291,7 @@ def secs_2_to_4() -> Iterator[Row]:
         "Sec. 4, Eq. (10)",
         "(EI)m of the 12.7 x 0.38 mm steel band, E = 207 GPa",
         "N m^2",
-        "1.20e-2",
+        PRINTED_EI_M,
         lambda i: _band(i.case).bending_stiffness_N_m2,
         _band_note,
     )
@@ -302,23 +318,23 @@ def secs_2_to_4() -> Iterator[Row]:
     )
     yield Row(
         "Sec. 4",
-        "car speed at 1120 rpm, 65 mm pulley",
+        f"car speed at {limit_rpm} rpm, 65 mm pulley",
         "m/s",
-        PRINTED_SPEEDS["1120"],
+        PRINTED_SPEEDS[limit_rpm],
         lambda i: _drive(i.case).car_speed_m_s(_drive(i.case).motor_speed_limit_rpm),
         _speed_note,
     )
     yield Row(
         "Sec. 4, Table 2",
-        "car speed at 1050 rpm, 65 mm pulley (v_maxm)",
+        f"car speed at {working_rpm} rpm, 65 mm pulley (v_maxm)",
         "m/s",
-        PRINTED_SPEEDS["1050"],
+        PRINTED_SPEEDS[working_rpm],
         lambda i: _drive(i.case).car_speed_m_s(_drive(i.case).motor_working_speed_rpm),
         _working_speed_note,
     )
     yield Row(
         "Sec. 4, Eq. (14)",
-        "practical T0m from v_maxm = 3.53 m/s",
+        f"practical T0m from v_maxm = {PRINTED_SPEEDS[working_rpm]} m/s",
         "N",
         PRINTED_T0M,
         lambda i: practical_model(i.case).nominal_tension_N,
@@ -353,8 +369,8 @@ def secs_2_to_4() -> Iterator[Row]:
         "prototype tension at the sheave at the start, T0p + ρp l0p g",
         "N",
         "9099",
-        lambda i: proto(i).nominal_tension_N + _weight_N(proto(i)),
-        _sheave_tension_note,
+        _sheave_tension,
+        _printed_note(_sheave_tension_lead, _sheave_tension, "9099", "N"),
     )
     yield Row(
         "Sec. 4",
@@ -376,7 +392,7 @@ def secs_2_to_4() -> Iterator[Row]:
         "N",
         "0.96",
         lambda i: _weight_N(model(i)),
-        lambda i: f"ρm l0m g = {_printing(_weight_N(model(i)), '0.96', ' N')}.",
+        _printed_note(lambda i: "ρm l0m g = ", lambda i: _weight_N(model(i)), "0.96", "N"),
     )
     yield Row(
         "Sec. 4",
@@ -612,7 +628,7 @@ def sec_6() -> Iterator[Row]:
     )
     yield Row(
         "Sec. 1, Sec. 6",
-        "prototype peak jerk (the industry limit is 1.5)",
+        f"prototype peak jerk (the industry limit is {PRINTED_JERK_LIMIT})",
         "m/s^3",
         PRINTED_JERK_LIMIT,
         lambda i: _prototype_quintic(i.case).peak_jerk_m_s3,
@@ -623,6 +639,8 @@ def sec_6() -> Iterator[Row]:
 # -- Sec. 5: tensions ---------------------------------------------------------------------
 
 
+# The tension study and the frequency tables take milliseconds: cached per case for the
+# many rows that read one figure each. The Fig. 6 comparison comes through Inputs instead.
 @functools.lru_cache(maxsize=8)
 def _tension_figures(case: Case, target: str, car_friction_N: float | None = None) -> dict:
     system = case.target(target)
@@ -645,21 +663,21 @@ def _model_figure(key: str, index: int | None = None) -> Callable[[Inputs], floa
 
 
 PRINTED_T7, PRINTED_T8 = "179", "123"  # Sec. 5.2, N
-# Sec. 5.2's printed figures of the band loop under the quintic: (figure, index, printed).
-SEC52_FIGURES = (
-    ("total_elongation_mm", None, "0.95"),
-    ("top_of_car_constant_velocity_start_N", None, "144"),
-    ("top_of_car_constant_velocity_end_N", None, "141.4"),
-    ("region2_change_percent", 0, "12.4"),
-    ("region2_change_percent", 1, "13.1"),
-    ("region6_change_percent", 1, "-20.4"),
-    ("region6_change_percent", 0, "-21.1"),
-    ("region4_top_of_car_N", 0, "143.6"),
-    ("region4_top_of_car_N", 1, "141.7"),
-    ("peak_ratio_T7_N", None, PRINTED_T7),
-    ("peak_ratio_T8_N", None, PRINTED_T8),
-    ("required_friction_coefficient", None, "0.16"),
-)
+# Sec. 5.2's printed figures of the band loop under the quintic: (figure, index) -> printed.
+SEC52_FIGURES = {
+    ("total_elongation_mm", None): "0.95",
+    ("top_of_car_constant_velocity_start_N", None): "144",
+    ("top_of_car_constant_velocity_end_N", None): "141.4",
+    ("region2_change_percent", 0): "12.4",
+    ("region2_change_percent", 1): "13.1",
+    ("region6_change_percent", 1): "-20.4",
+    ("region6_change_percent", 0): "-21.1",
+    ("region4_top_of_car_N", 0): "143.6",
+    ("region4_top_of_car_N", 1): "141.7",
+    ("peak_ratio_T7_N", None): PRINTED_T7,
+    ("peak_ratio_T8_N", None): PRINTED_T8,
+    ("required_friction_coefficient", None): "0.16",
+}
 
 
 def _fe_explanation(case: Case) -> str:
@@ -667,7 +685,7 @@ def _fe_explanation(case: Case) -> str:
     loop = _band_loop(case)
     alt = _tension_figures(case, "model", loop.guide_friction_N)
     found = []
-    for key, index, printed in SEC52_FIGURES:
+    for (key, index), printed in SEC52_FIGURES.items():
         value = _pick(alt, key, index)
         found.append((_how_printed(value, printed), f"{value:.{_decimals(printed) + 2}f}", printed))
     given = sum(how is not None for how, _, _ in found)
@@ -684,9 +702,10 @@ def _fe_explanation(case: Case) -> str:
     return text + ". The project keeps Table 3's inputs."
 
 
-def _fe_note(key: str, index: int | None, printed: str, what: str = "") -> Callable[[Inputs], str]:
+def _fe_note(key: str, index: int | None = None, what: str = "") -> Callable[[Inputs], str]:
     """The note of a Sec. 5.2 row: empty where the row agrees, else the value that the car
     friction F_e = F_g gives."""
+    printed = SEC52_FIGURES[key, index]
 
     def note(inputs: Inputs) -> str:
         case = inputs.case
@@ -712,9 +731,10 @@ def _delta_lt_note(inputs: Inputs) -> str:
         * loop.total_length_m
         / _band_loop(case).axial_stiffness_N
     )
-    return _fe_note("total_elongation_mm", None, "0.95")(inputs) + (
+    printed = SEC52_FIGURES["total_elongation_mm", None]
+    return _fe_note("total_elongation_mm")(inputs) + (
         " (The stretch of the loop at a uniform T0m, T0m l_t/(EA)m = "
-        f"{_printing(uniform * 1e3, '0.95', ' mm')}.)"
+        f"{_printing(uniform * 1e3, printed, ' mm')}.)"
     )
 
 
@@ -730,38 +750,31 @@ def _eq21_note(inputs: Inputs) -> str:
         "(whose bracket before (m_em + ρ l7) is unbalanced) to a relative "
         f"{abs(printed_form - walk) / abs(walk):.1e} at l = {length:g} m."
     )
-    return _fe_note("top_of_car_constant_velocity_end_N", None, "141.4", what)(inputs)
+    return _fe_note("top_of_car_constant_velocity_end_N", what=what)(inputs)
 
 
 def _mu_note(inputs: Inputs) -> str:
     phi = _band_loop(inputs.case).motor_wrap_angle_rad
     printed = math.log(float(PRINTED_T7) / float(PRINTED_T8)) / phi
-    return _fe_note("required_friction_coefficient", None, "0.16", "μ = ln(T7/T8)/φ (Eq. 35).")(
-        inputs
-    ) + (
+    return _fe_note("required_friction_coefficient", what="μ = ln(T7/T8)/φ (Eq. 35).")(inputs) + (
         f" The paper's own T7 = {PRINTED_T7} N and T8 = {PRINTED_T8} N give μ = {printed:.4f} "
         f"at φ = {phi:g} rad."
     )
 
 
-def _t1a_note(inputs: Inputs) -> str:
+def _t1a_lead(inputs: Inputs) -> str:
     case = inputs.case
-    tension = _tension_figures(case, "prototype")["max_acceleration_T1a_N"]
     l0 = case.prototype.elevator.initial_length_m
     travelled = _entry(_prototype_quintic(case), 2, 0)  # the position at t1
-    return (
-        f"T0a + ρp l (g + a) with l = {l0:g} − {travelled:.4g} m at t1: "
-        f"{_printing(tension, '9793', ' N')}."
-    )
+    return f"T0a + ρp l (g + a) with l = {l0:g} − {travelled:.4g} m at t1: "
 
 
-def _pulley_inertia_note(inputs: Inputs) -> str:
+def _pulley_inertia_lead(inputs: Inputs) -> str:
     loop = _band_loop(inputs.case)
     return (
-        f"½ π r² w ρ for r = {loop.pulley_radius_m:g} m, w = {loop.pulley_width_m:g} m, "
+        "The project uses the computed ½ π r² w ρ for r = "
+        f"{loop.pulley_radius_m:g} m, w = {loop.pulley_width_m:g} m, "
         f"{loop.pulley_density_kg_m3:g} kg/m^3: "
-        f"{_printing(loop.pulley_linear_inertia_kg, '0.085', ' kg')}. The project uses the "
-        "computed value."
     )
 
 
@@ -772,31 +785,34 @@ def sec_5() -> Iterator[Row]:
     def proto(key: str) -> Callable[[Inputs], float]:
         return lambda i: _tension_figures(i.case, "prototype")[key]
 
+    def pulley_inertia(i: Inputs) -> float:
+        return _band_loop(i.case).pulley_linear_inertia_kg
+
     yield Row(
         "Sec. 5.1",
-        "T0a at maximum acceleration, t = 1.33 s",
+        f"T0a at maximum acceleration, t = {TABLE5[1][0]} s",
         "N",
         "7981",
         proto("max_acceleration_T0a_N"),
     )
     yield Row(
         "Sec. 5.1",
-        "T1a at maximum acceleration, t = 1.33 s",
+        f"T1a at maximum acceleration, t = {TABLE5[1][0]} s",
         "N",
         "9793",
         proto("max_acceleration_T1a_N"),
-        _t1a_note,
+        _printed_note(_t1a_lead, proto("max_acceleration_T1a_N"), "9793", "N"),
     )
     yield Row(
         "Sec. 5.1",
-        "T0a at maximum deceleration, t = 36.67 s",
+        f"T0a at maximum deceleration, t = {TABLE5[6][0]} s",
         "N",
         "6847",
         proto("max_deceleration_T0a_N"),
     )
     yield Row(
         "Sec. 5.1",
-        "T1a at maximum deceleration, t = 36.67 s",
+        f"T1a at maximum deceleration, t = {TABLE5[6][0]} s",
         "N",
         "7040",
         proto("max_deceleration_T1a_N"),
@@ -813,10 +829,10 @@ def sec_5() -> Iterator[Row]:
         "m_l, linear inertia of one pulley (Eq. 31)",
         "kg",
         "0.085",
-        lambda i: _band_loop(i.case).pulley_linear_inertia_kg,
-        _pulley_inertia_note,
+        pulley_inertia,
+        _printed_note(_pulley_inertia_lead, pulley_inertia, "0.085", "kg"),
     )
-    figures = {(key, index): printed for key, index, printed in SEC52_FIGURES}
+    figures = SEC52_FIGURES
     yield Row(
         "Sec. 5.2",
         "total elongation Δl_t of the loop",
@@ -855,7 +871,7 @@ def sec_5() -> Iterator[Row]:
             "%" if "percent" in key else "N",
             printed,
             _model_figure(key, index),
-            _fe_note(key, index, printed),
+            _fe_note(key, index),
         )
     yield Row(
         "Sec. 5.2",
@@ -863,7 +879,7 @@ def sec_5() -> Iterator[Row]:
         "N",
         PRINTED_T7,
         _model_figure("peak_ratio_T7_N"),
-        _fe_note("peak_ratio_T7_N", None, PRINTED_T7),
+        _fe_note("peak_ratio_T7_N"),
     )
     yield Row(
         "Sec. 5.2",
@@ -871,7 +887,7 @@ def sec_5() -> Iterator[Row]:
         "N",
         PRINTED_T8,
         _model_figure("peak_ratio_T8_N"),
-        _fe_note("peak_ratio_T8_N", None, PRINTED_T8),
+        _fe_note("peak_ratio_T8_N"),
     )
     yield Row(
         "Sec. 5.2, Eq. (35)",

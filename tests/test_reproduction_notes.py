@@ -121,13 +121,21 @@ def test_a_name_alone_keeps_the_papers_case(tmp_path):
     assert all(r.paper_case for r in build_table(load_case(path), rows))
 
 
-@pytest.mark.slow
-def test_reproduce_json_says_the_case_is_not_the_papers(tmp_path, capsys):
+def test_reproduce_json_says_the_case_is_not_the_papers(tmp_path, capsys, monkeypatch, cheap):
+    # the coarse comparison stands in for the command's n = 30 and 60 (the labels are
+    # under test here, not ε)
+    from hoistcable.analysis import reproduction
+
+    monkeypatch.setattr(reproduction, "compare_model_with_prototype", lambda c, modes: cheap)
     path = tmp_path / "taller.toml"
     path.write_text(CONFIG)
     assert main(["reproduce", "--json", "--config", str(path)]) == 0
     rows = json.loads(capsys.readouterr().out)
     assert rows and all(r["paper_case"] is False for r in rows)
+    epsilon = next(r for r in rows if r["source"] == "Sec. 7, Eq. (64)")
+    assert epsilon["value"] == cheap.energy_error_percent
+    assert main(["reproduce", "--config", str(path)]) == 0
+    assert capsys.readouterr().out.startswith(NOT_PAPER_CASE)
 
 
 def _without(table: str, tmp_path) -> str:
@@ -150,3 +158,28 @@ def test_a_missing_table_is_one_line_naming_it(table, tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1
     assert err[0].startswith(f"hoistcable: error: {table} = ") and f"[{table}]" in err[0]
+
+
+def test_paper_case_notes_check_their_claims(case):
+    # The claims of the notes are computed: ρm l0m g = 0.0392 x 2.51 x 9.81 = 0.96523 N,
+    # which the paper prints truncated as 0.96; F_e = F_g = 6.2 N gives all twelve printed
+    # figures of Sec. 5.2 (tests/test_tension.py checks five of them one by one).
+    wanted = {
+        "model band weight at the start, ρm l0m g",
+        "total elongation Δl_t of the loop",
+        "prototype peak jerk (the industry limit is 1.5)",
+    }
+    rows = [r for r in all_rows() if r.quantity in wanted]
+    notes = {r.quantity: r.note for r in build_table(case, rows)}
+    weight = 0.0392 * 2.51 * 9.81
+    assert notes["model band weight at the start, ρm l0m g"] == (
+        f"ρm l0m g = {weight:.4f} N, printed 0.96: the paper truncates (0.97 rounded)."
+    )
+    assert (
+        "gives 12 of the 12 printed figures of Sec. 5.2"
+        in notes["total elongation Δl_t of the loop"]
+    )
+    # the quintic's peak jerk 1.5 a² (1 − β)/(β v) = 1.5 x 0.75² x 5 / 5 = 0.84375 m/s^3
+    # (printed to four digits, 0.8437 or 0.8438 by the last bit), 1 − 0.84375/1.5 = 44 % under
+    jerk = notes["prototype peak jerk (the industry limit is 1.5)"]
+    assert "= 0.843" in jerk and "is 44 % under the paper's 1.5 m/s^3" in jerk
