@@ -19,7 +19,7 @@ from hoistcable.analysis.design import DESIGN_LABELS, design_summary, optimizati
 from hoistcable.analysis.frequency_table import frequency_table
 from hoistcable.analysis.page import drive_tables_html, fmt, table
 from hoistcable.analysis.plots import plot_comparison, plot_profiles, plot_tensions
-from hoistcable.analysis.reproduction import build_table
+from hoistcable.analysis.reproduction import NOT_PAPER_CASE, build_table, is_paper_case
 from hoistcable.analysis.study import Study, profile_key
 from hoistcable.analysis.tension_study import tension_study
 from hoistcable.analysis.tradeoff import plot_tradeoff
@@ -427,7 +427,7 @@ def frequencies_section(study: Study) -> Section:
 def reproduction_section(study: Study) -> Section:
     repro = study.result(
         ("reproduction",),
-        lambda: [r.as_dict() for r in build_table(study.case)],
+        lambda: [r.as_dict() for r in build_table(study.case, comparison=study.quintic_comparison)],
         "reproduction table",
     )
     agree = sum(r["within_precision"] for r in repro)
@@ -447,6 +447,8 @@ def reproduction_section(study: Study) -> Section:
         f"<p>{agree} of {len(repro)} printed values agree to the printed precision; every "
         "other row explains its difference.</p>"
     )
+    if not is_paper_case(study.case):
+        text = f"<p><b>{html.escape(NOT_PAPER_CASE)}</b></p>" + text
     text += table(
         ["source", "quantity", "unit", "paper", "project", "rel. diff", "note"],
         rows,
