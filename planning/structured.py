@@ -163,8 +163,16 @@ def optimize_structured(
             X = out[:, -1]
         return X, cars, cables, steps
 
+    # The car's state at arrival in closed form (one Taylor polynomial a region): the
+    # constraints and the energy's motion then need no derivative through the cable's chain,
+    # whose compiled interval has reverse derivatives only (through it, a Jacobian of the
+    # constraints cost ten times a gradient).
+    car = [ca.MX(0)] * ORDER
+    for duration, snap, fifth in regions:
+        car = _taylor([*car[:4], snap], fifth, duration)
+
     def energy_at_arrival(X: Any) -> Any:
-        return model.energy(X[ORDER:], ca.vertcat(e.initial_length_m - X[0], -X[1], -X[2]))
+        return model.energy(X[ORDER:], ca.vertcat(e.initial_length_m - car[0], -car[1], -car[2]))
 
     X, car_nodes, cable_nodes, steps = chain(ca.DM(x0_cable))
     final = energy_at_arrival(X)
@@ -190,7 +198,7 @@ def optimize_structured(
         cost = T
     else:
         cost = final
-    g = [X[0] - e.travel_m, derived["cruise_speed_m_s"], derived["peak_deceleration_m_s2"]]
+    g = [car[0] - e.travel_m, derived["cruise_speed_m_s"], derived["peak_deceleration_m_s2"]]
     lbg = [0.0, 0.0, 0.0]
     ubg = [0.0, e.max_velocity_m_s, e.max_acceleration_m_s2]
     g += [derived["acceleration_jerk_m_s3"], derived["deceleration_jerk_m_s3"]]

@@ -1,0 +1,462 @@
+"""What shaping the car's movement can and cannot do to the cable's residual vibration.
+
+The residual energy E(T) of every profile is split into the adiabatic amplification of the
+energy at departure and the part that depends on the profile (:mod:`symbolic.transition`
+derives the invariant: E_k/ω_k of each frozen mode, so E_ad = Σ E_k(0) ω_k(l_end)/ω_k(l0);
+E l ≈ const only for a string of fixed tension, E τ ≈ const with the wave's transit time τ
+for the weighted rope). The adiabatic part is the same for every movement between the same
+lengths; a profile moves only the remainder. Over all initial states the geometric mean of
+the amplification is fixed (det A = Π r_k², Liouville), so what a profile gains for one
+disturbance it gives back on another: the mean and worst amplification over the low modes'
+states measure what the comfortable optimum keeps. The lab model predicts each profile
+with the energy error ε of Eq. (64); its frozen frequencies do not follow the prototype's
+(Π7, Π8), which changes its adiabatic amplification and turns the phase on which an
+optimum's gain rests.
+
+:func:`shaping_account` computes every number; :func:`shaping_html` draws the section.
+"""
+
+from __future__ import annotations
+
+import html
+import math
+import time
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from hoistcable.analysis.comparison import compare_model_with_prototype
+from hoistcable.planning.catalog import named_profile
+from hoistcable.planning.limits import check_count, check_instance
+from hoistcable.planning.metrics import ride_quality
+from hoistcable.planning.motion import car_motion
+from hoistcable.planning.optimal import COMFORT, Comfort, OptimalResult, optimize_profile
+from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.planning.ruckig_trajectory import ruckig_for
+from hoistcable.planning.scaled import scale_profile, table6_similarity
+from hoistcable.planning.structured import optimize_structured
+from hoistcable.symbolic.cable import CableModel
+from hoistcable.symbolic.parameters import Case, System
+from hoistcable.symbolic.simulation import quartic_disturbance
+from hoistcable.symbolic.tension import top_of_car_tension
+from hoistcable.symbolic.transition import (
+    adiabatic_ratios,
+    amplification_matrix,
+    frozen_modes,
+    transition_matrix,
+)
+
+__all__ = ["OPTIMA", "shaping_account", "shaping_html", "transit_time_s"]
+
+# the optima of the account: key -> label
+OPTIMA = {
+    "comfortable": "comfortable optimum",
+    "free": "free optimum (no comfort bounds)",
+    "structured": "structured optimum (seven regions)",
+}
+STRUCTURED_MAX_JERK_M_S3 = 1.5  # at the quintic's own jerk the family holds the quintic alone
+LOW_MODES = 6  # initial states in the lowest modes: string-like, resolved by every basis here
+SHOWN_MODES = 4  # modes listed one by one
+
+
+def transit_time_s(system: System, length_m: float, points: int = 2001) -> float:
+    """τ = ∫_0^l √(ρ/T(x)) dx at rest, T(x) = T0a + e ρ g (l − x) (Eq. 53): the time a
+    wave takes along the cable; to WKB order ω_k = kπ/τ."""
+    e = system.elevator
+    T0 = float(top_of_car_tension(system, length_m, 0.0))
+    s = np.linspace(0.0, length_m, points)
+    T = T0 + e.gravity_sign * e.linear_density_kg_m * e.gravity_m_s2 * s
+    f = np.sqrt(e.linear_density_kg_m / T)
+    return float(np.sum((f[1:] + f[:-1]) / 2 * np.diff(s)))
+
+
+def _optimum(
+    key: str, system: System, modes: int, basis: str, intervals: int, comfort: Comfort
+) -> OptimalResult:
+    common = {"modes": modes, "basis": basis, "intervals": intervals}
+    if key == "comfortable":
+        return optimize_profile(system, comfort=comfort, **common)
+    if key == "free":
+        return optimize_profile(system, **common)
+    return optimize_structured(system, max_jerk_m_s3=STRUCTURED_MAX_JERK_M_S3, **common)
+
+
+def _spread(values: np.ndarray) -> dict[str, float]:
+    return {
+        "mean": float(values.mean()),
+        "worst": float(values.max()),
+        "best": float(values.min()),
+        "geometric_mean": float(np.exp(np.mean(np.log(values)))),
+    }
+
+
+def _lab_frequencies(case: Case, modes: int, basis: str) -> dict[str, Any]:
+    """The adiabatic ratio of the first mode of prototype and model and its parts: the
+    lengths (Π4), the weight (Π8: the transit time against the length) and the rest, mostly
+    bending (Π7: the frozen frequency against the transit time)."""
+    out = {}
+    for target in ("prototype", "model"):
+        system = case.target(target)
+        e = system.elevator
+        model = CableModel(system, modes, basis)
+        ratio = float(adiabatic_ratios(model, e.initial_length_m, e.final_length_m)[0])
+        tau = transit_time_s(system, e.initial_length_m) / transit_time_s(system, e.final_length_m)
+        lengths = e.initial_length_m / e.final_length_m
+        out[target] = {
+            "first_mode_ratio": ratio,
+            "length_ratio": lengths,
+            "transit_time_ratio": tau,
+            "weight_factor": tau / lengths,
+            "bending_factor": ratio / tau,
+        }
+    return out
+
+
+def _phase_rad(case: Case, profile: PiecewiseProfile, modes: int, basis: str) -> dict[str, float]:
+    """∫ ω_1 dt over the trip for the prototype under ``profile`` and for the model under
+    its Table 6 scaling (a dimensionless phase, so the two compare directly), with ω_1 the
+    frozen first frequency along the way."""
+    similarity = table6_similarity(case)
+    out = {}
+    for target, prof in (("prototype", profile), ("model", scale_profile(profile, similarity))):
+        system = case.target(target)
+        e = system.elevator
+        model = CableModel(system, modes, basis)
+        grid = np.linspace(e.final_length_m, e.initial_length_m, 25)
+        omega = np.array([frozen_modes(model, l).omega_rad_s[0] for l in grid])
+        t = np.linspace(prof.start_time_s, prof.end_time_s, 4001)
+        l = e.initial_length_m - prof.position(t)
+        w = np.interp(l, grid, omega)
+        out[target] = float(np.sum((w[1:] + w[:-1]) / 2 * np.diff(t)))
+    out["difference"] = out["model"] - out["prototype"]
+    return out
+
+
+def shaping_account(
+    case: Case,
+    *,
+    modes: int = 12,
+    basis: str = "layered",
+    intervals: int = 40,
+    check_modes: int | None = None,
+    lab_modes: int | None = None,
+    comfort: Comfort = COMFORT,
+    optima: Mapping[str, OptimalResult] | None = None,
+    progress: Callable[[str], None] = lambda s: None,
+) -> dict[str, Any]:
+    """Every number of the section "What shaping can and cannot do" for the case's
+    prototype at its quintic's flight time (JSON-able).
+
+    The optima (:data:`OPTIMA`) are planned with ``modes`` functions of ``basis`` and
+    ``intervals`` jerk steps, or taken from ``optima`` (key -> :class:`OptimalResult`,
+    e.g. the report's own); the structured one under |j| ≤ 1.5 m/s³. Every profile is then
+    re-simulated at ``check_modes`` (default 2 ``modes``) through its transition matrix:
+    E(T) of the paper's disturbance, its adiabatic part, and the amplification over the
+    initial states of the lowest modes. The lab model's ε (Eq. 64) uses ``lab_modes``
+    (default ``modes``) for both systems, as :func:`analysis.comparison` does.
+    """
+    check_instance("case", case, Case)
+    check_count("modes", modes)
+    check_count("intervals", intervals)
+    check_modes = 2 * modes if check_modes is None else check_count("check_modes", check_modes)
+    lab_modes = modes if lab_modes is None else check_count("lab_modes", lab_modes)
+    started = time.perf_counter()
+    system = case.prototype
+    e = system.elevator
+    quintic = named_profile(case, "quintic", "prototype")
+    profiles: dict[str, PiecewiseProfile] = {
+        "quintic": quintic,
+        "ruckig": ruckig_for(e, quintic.peak_jerk_m_s3),
+    }
+    labels = {"quintic": "quintic (Table 5)", "ruckig": "ruckig, the quintic's jerk"}
+    solves: dict[str, Any] = {}
+    for key, label in OPTIMA.items():
+        result = (optima or {}).get(key)
+        if result is None:
+            progress(f"shaping: {label}, n = {modes}, N = {intervals} ...")
+            t0 = time.perf_counter()
+            result = _optimum(key, system, modes, basis, intervals, comfort)
+            solves[key] = {"time_s": time.perf_counter() - t0}
+        check_instance(f"optima[{key!r}]", result, OptimalResult)
+        profiles[key] = result.profile
+        labels[key] = label
+        solves.setdefault(key, {})
+        solves[key].update(
+            {
+                "iterations": result.iterations,
+                "modes": result.modes,
+                "intervals": result.intervals,
+                "residual_energy_nlp_J": result.residual_energy_nlp_J,
+                "gain_nlp_percent": result.summary()["gain_nlp_percent"],
+                "max_jerk_m_s3": result.info["max_jerk_m_s3"],
+            }
+        )
+
+    progress(f"shaping: transition matrices, n = {check_modes} ...")
+    model = CableModel(system, check_modes, basis)
+    l0, l1 = e.initial_length_m, e.final_length_m
+    x0 = model.initial_state(l0, 0.0, quartic_disturbance(system.disturbance.amplitude_m))
+    start, end = frozen_modes(model, l0), frozen_modes(model, l1)
+    ratios = end.omega_rad_s / start.omega_rad_s
+    E0_modes = start.energies_J(model, x0)
+    E0 = float(E0_modes.sum())
+    E_ad = float(E0_modes @ ratios)
+    low = min(LOW_MODES, check_modes)
+    low_states = start.unit_states(model, low)
+    rows = []
+    for key, profile in profiles.items():
+        phi = transition_matrix(model, car_motion(profile, l0), profile.end_time_s)
+        xT = phi @ x0
+        ET_modes = end.energies_J(model, xT)
+        ET = float(ET_modes.sum())
+        all_states = np.linalg.eigvalsh(amplification_matrix(model, phi, l0, l1))
+        low_values = np.linalg.eigvalsh(amplification_matrix(model, phi, l0, l1, low_states))
+        rows.append(
+            {
+                "key": key,
+                "profile": labels[key],
+                "flight_time_s": profile.duration_s,
+                "residual_energy_J": ET,
+                "ratio_simulated": ET / E0,
+                "ratio_adiabatic": E_ad / E0,
+                "profile_part_percent": 100 * (ET / E_ad - 1),
+                "mode_energy_J": ET_modes[:SHOWN_MODES].tolist(),
+                "mode_adiabatic_J": (E0_modes * ratios)[:SHOWN_MODES].tolist(),
+                "amplification_low_modes": _spread(low_values),
+                "amplification_all_states": _spread(all_states),
+                "log_det_amplification": float(np.sum(np.log(all_states))),
+                "cruise_peak_to_peak_m_s2": ride_quality(profile).cruise_peak_to_peak_m_s2,
+            }
+        )
+    E_q = rows[0]["residual_energy_J"]
+    for row in rows:
+        row["gain_percent"] = 100 * (1 - row["residual_energy_J"] / E_q)
+
+    progress(f"shaping: the lab model's prediction of each profile, n = {lab_modes} ...")
+    similarity = table6_similarity(case)
+    model_quintic = None
+    for row in rows:
+        profile = profiles[row["key"]]
+        c = compare_model_with_prototype(
+            case,
+            modes=lab_modes,
+            basis=basis,
+            intervals=400,
+            prototype_profile=profile,
+            model_profile=scale_profile(profile, similarity),
+        )
+        s = c.summary()
+        row["epsilon_percent"] = c.energy_error_percent
+        row["lab_prototype_residual_energy_J"] = s["prototype_energy_end_J"]
+        row["lab_predicted_residual_energy_J"] = s["predicted_energy_end_J"]
+        if model_quintic is None:
+            model_quintic = s
+        row["lab_prototype_gain_percent"] = 100 * (
+            1 - s["prototype_energy_end_J"] / model_quintic["prototype_energy_end_J"]
+        )
+        row["lab_predicted_gain_percent"] = 100 * (
+            1 - s["predicted_energy_end_J"] / model_quintic["predicted_energy_end_J"]
+        )
+    frequencies = _lab_frequencies(case, lab_modes, basis)
+    phases = {key: _phase_rad(case, profiles[key], lab_modes, basis) for key in profiles}
+    return {
+        "settings": {
+            "modes": modes,
+            "basis": basis,
+            "intervals": intervals,
+            "check_modes": check_modes,
+            "lab_modes": lab_modes,
+            "low_modes": low,
+            "cruise_peak_to_peak_bound_m_s2": comfort.cruise_peak_to_peak_m_s2,
+            "jerk_variation_bound": comfort.jerk_variation,
+            "structured_max_jerk_m_s3": STRUCTURED_MAX_JERK_M_S3,
+        },
+        "adiabatic": {
+            "initial_energy_J": E0,
+            "adiabatic_energy_J": E_ad,
+            "ratio": E_ad / E0,
+            "mode_energy_fraction": (E0_modes / E0)[:SHOWN_MODES].tolist(),
+            "mode_ratios": ratios[:SHOWN_MODES].tolist(),
+            "low_mode_ratios": ratios[:low].tolist(),
+            "length_ratio": l0 / l1,
+            "transit_time_ratio": transit_time_s(system, l0) / transit_time_s(system, l1),
+            "log_det_bound": float(2 * np.sum(np.log(ratios))),
+        },
+        "profiles": rows,
+        "solves": solves,
+        "lab": {"frequencies": frequencies, "phase_rad": phases},
+        "time_s": time.perf_counter() - started,
+    }
+
+
+# -- the section -------------------------------------------------------------------------
+def _fmt(value: Any, digits: int = 4) -> str:
+    if value is None:
+        return "–"
+    if isinstance(value, float):
+        return "inf" if math.isinf(value) else f"{value:.{digits}g}"
+    return html.escape(str(value))
+
+
+def _table(header: list[str], rows: list[list[Any]]) -> str:
+    head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
+    body = "".join("<tr>" + "".join(f"<td>{_fmt(c)}</td>" for c in row) + "</tr>" for row in rows)
+    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+
+def _plot_split(data: dict[str, Any]):
+    import matplotlib.pyplot as plt
+
+    rows = data["profiles"]
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.8))
+    x = np.arange(len(rows))
+    left.bar(x, [r["ratio_simulated"] for r in rows], color="tab:blue", label="simulated E(T)/E(0)")
+    left.axhline(
+        data["adiabatic"]["ratio"], color="k", ls="--", label="adiabatic Σ E_k(0) r_k / E(0)"
+    )
+    left.axhline(data["adiabatic"]["length_ratio"], color="tab:gray", ls=":", label="E l = const")
+    lo = min(min(r["ratio_simulated"] for r in rows), data["adiabatic"]["ratio"])
+    left.set_ylim(0.9 * lo, 1.03 * data["adiabatic"]["length_ratio"])
+    left.set_xticks(x, [r["key"] for r in rows], rotation=20)
+    left.set_ylabel("E(T) / E(0)")
+    left.set_title("Residual energy: adiabatic part and the profile's")
+    left.legend(fontsize="small", loc="lower left")
+    for i, r in enumerate(rows):
+        a = r["amplification_low_modes"]
+        right.errorbar(
+            i,
+            a["geometric_mean"],
+            yerr=[[a["geometric_mean"] - a["best"]], [a["worst"] - a["geometric_mean"]]],
+            fmt="none",
+            ecolor="tab:gray",
+            capsize=4,
+        )
+        right.plot(i, a["mean"], "o", color="tab:red", label="mean" if i == 0 else None)
+        right.plot(
+            i,
+            r["ratio_simulated"],
+            "s",
+            color="tab:blue",
+            label="paper's disturbance" if i == 0 else None,
+        )
+    right.axhline(data["adiabatic"]["ratio"], color="k", ls="--", label="adiabatic")
+    right.set_xticks(x, [r["key"] for r in rows], rotation=20)
+    right.set_ylabel("E(T) / E(0)")
+    right.set_title(
+        f"Over all states of the lowest {data['settings']['low_modes']} modes (bars: best to worst)"
+    )
+    right.legend(fontsize="small")
+    fig.tight_layout()
+    return fig
+
+
+def shaping_html(data: dict[str, Any], figure_dir: Path) -> str:
+    """The section's HTML fragment; its figure is written into ``figure_dir`` (which
+    must exist) as ``shaping.png`` and linked as ``<figure_dir name>/shaping.png``."""
+    from hoistcable.analysis.plots import save_figure
+
+    figure_dir = Path(figure_dir)
+    save_figure(_plot_split(data), figure_dir / "shaping.png", force=True)
+    s, ad, rows = data["settings"], data["adiabatic"], data["profiles"]
+    lab = data["lab"]["frequencies"]
+    by_key = {r["key"]: r for r in rows}
+    text = f'<img src="{html.escape(figure_dir.name)}/shaping.png" alt="adiabatic split">'
+    text += (
+        f"<p>The cable's energy at departure, E(0) = {_fmt(ad['initial_energy_J'])} J, is "
+        f"{_fmt(100 * ad['mode_energy_fraction'][0], 3)} % in the first mode. A slowly moving "
+        "cable keeps the action E_k/ω_k of each mode, so at arrival E_ad = Σ E_k(0) "
+        f"ω_k(l_end)/ω_k(l0) = {_fmt(ad['ratio'])} E(0) for <em>every</em> movement between "
+        f"the two lengths (E l = const would give {_fmt(ad['length_ratio'])}: the rope's weight "
+        f"lowers the ratio to that of the wave's transit time, {_fmt(ad['transit_time_ratio'])}). "
+        "What a profile changes is only the remainder, E(T)/E_ad − 1:</p>"
+    )
+    text += _table(
+        [
+            "profile",
+            "T [s]",
+            "E(T) [J]",
+            "E(T)/E(0)",
+            "profile's part [%]",
+            "gain on the quintic [%]",
+            "cruise p-p [m/s²]",
+        ],
+        [
+            [
+                r["profile"],
+                r["flight_time_s"],
+                r["residual_energy_J"],
+                r["ratio_simulated"],
+                r["profile_part_percent"],
+                r["gain_percent"],
+                r["cruise_peak_to_peak_m_s2"],
+            ]
+            for r in rows
+        ],
+    )
+    c, q = by_key["comfortable"], by_key["quintic"]
+    text += (
+        f"<p>Over all initial states the geometric mean of E(T)/E(0) is the same for every "
+        f"profile (det A = Π r_k², Liouville; here log det A = {_fmt(c['log_det_amplification'], 6)} "
+        f"for the comfortable optimum, {_fmt(q['log_det_amplification'], 6)} for the quintic, "
+        f"{_fmt(ad['log_det_bound'], 6)} from the frequencies): a gain for one disturbance is a loss "
+        f"for another. Over the states of the lowest {s['low_modes']} modes:</p>"
+    )
+    text += _table(
+        ["profile", "mean amplification", "worst", "best", "geometric mean"],
+        [
+            [
+                r["profile"],
+                r["amplification_low_modes"]["mean"],
+                r["amplification_low_modes"]["worst"],
+                r["amplification_low_modes"]["best"],
+                r["amplification_low_modes"]["geometric_mean"],
+            ]
+            for r in rows
+        ],
+    )
+    text += (
+        f"<p>The comfortable optimum's mean amplification is {_fmt(c['amplification_low_modes']['mean'])} "
+        f"against the quintic's {_fmt(q['amplification_low_modes']['mean'])}, its worst "
+        f"{_fmt(c['amplification_low_modes']['worst'])} against {_fmt(q['amplification_low_modes']['worst'])}.</p>"
+    )
+    text += "<p>The lab model's prediction of each profile (Table 6 scaling, Eq. 64):</p>"
+    text += _table(
+        [
+            "profile",
+            "ε [%]",
+            "gain, prototype [%]",
+            "gain, model's prediction [%]",
+            "phase ∫ω₁dt, model − prototype [rad]",
+        ],
+        [
+            [
+                r["profile"],
+                r["epsilon_percent"],
+                r["lab_prototype_gain_percent"],
+                r["lab_predicted_gain_percent"],
+                data["lab"]["phase_rad"][r["key"]]["difference"],
+            ]
+            for r in rows
+        ],
+    )
+    p, m = lab["prototype"], lab["model"]
+    text += (
+        f"<p>Why: the model's first mode is amplified {_fmt(m['first_mode_ratio'])} times between "
+        f"its lengths, the prototype's {_fmt(p['first_mode_ratio'])} times. Of that, the lengths "
+        f"(Π4) give {_fmt(m['length_ratio'])} and {_fmt(p['length_ratio'])}, the weight (Π8: "
+        f"the transit time against the length) {_fmt(m['weight_factor'])} and "
+        f"{_fmt(p['weight_factor'])}, the bending at the short length (Π7) "
+        f"{_fmt(m['bending_factor'])} and {_fmt(p['bending_factor'])}. The same mismatch "
+        "turns the phase of the vibration over the trip (last column), and an optimum's gain "
+        "rests on that phase.</p>"
+    )
+    text += (
+        f"<p>Settings: optima planned with n = {s['modes']} ({s['basis']} basis), N = "
+        f"{s['intervals']}, comfort bound {s['cruise_peak_to_peak_bound_m_s2']} m/s² and jerk "
+        f"variation {s['jerk_variation_bound']} x the quintic's, the structured one under |j| ≤ "
+        f"{s['structured_max_jerk_m_s3']} m/s³; re-simulated at n = {s['check_modes']}; lab "
+        f"at n = {s['lab_modes']}. Computed in {_fmt(data['time_s'], 3)} s.</p>"
+    )
+    return text
