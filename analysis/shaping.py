@@ -32,7 +32,13 @@ from hoistcable.planning.catalog import named_profile
 from hoistcable.planning.limits import check_count, check_instance
 from hoistcable.planning.metrics import ride_quality
 from hoistcable.planning.motion import car_motion
-from hoistcable.planning.optimal import COMFORT, Comfort, OptimalResult, optimize_profile
+from hoistcable.planning.optimal import (
+    COMFORT,
+    Comfort,
+    Companion,
+    OptimalResult,
+    optimize_profile,
+)
 from hoistcable.planning.profile import PiecewiseProfile
 from hoistcable.planning.ruckig_trajectory import ruckig_for
 from hoistcable.planning.scaled import scale_profile, table6_similarity
@@ -55,6 +61,7 @@ OPTIMA = {
     "comfortable": "comfortable optimum",
     "free": "free optimum (no comfort bounds)",
     "structured": "structured optimum (seven regions)",
+    "joint": "comfortable optimum for prototype and lab model together",
 }
 STRUCTURED_MAX_JERK_M_S3 = 1.5  # at the quintic's own jerk the family holds the quintic alone
 LOW_MODES = 6  # initial states in the lowest modes: string-like, resolved by every basis here
@@ -73,11 +80,16 @@ def transit_time_s(system: System, length_m: float, points: int = 2001) -> float
 
 
 def _optimum(
-    key: str, system: System, modes: int, basis: str, intervals: int, comfort: Comfort
+    key: str, case: Case, modes: int, basis: str, intervals: int, comfort: Comfort
 ) -> OptimalResult:
+    system = case.prototype
     common = {"modes": modes, "basis": basis, "intervals": intervals}
     if key == "comfortable":
         return optimize_profile(system, comfort=comfort, **common)
+    if key == "joint":
+        s = table6_similarity(case)
+        lab = Companion(case.model, s.length_ratio, s.time_ratio)
+        return optimize_profile(system, comfort=comfort, companion=lab, **common)
     if key == "free":
         return optimize_profile(system, **common)
     return optimize_structured(system, max_jerk_m_s3=STRUCTURED_MAX_JERK_M_S3, **common)
@@ -151,7 +163,8 @@ def shaping_account(
 
     The optima (:data:`OPTIMA`) are planned with ``modes`` functions of ``basis`` and
     ``intervals`` jerk steps, or taken from ``optima`` (key -> :class:`OptimalResult`,
-    e.g. the report's own); the structured one under |j| ≤ 1.5 m/s³. Every profile is then
+    e.g. the report's own); the structured one under |j| ≤ 1.5 m/s³, the joint one for the
+    prototype and the lab model (Table 6 scaling) together. Every profile is then
     re-simulated at ``check_modes`` (default 2 ``modes``) through its transition matrix:
     E(T) of the paper's disturbance, its adiabatic part, and the amplification over the
     initial states of the lowest modes. The lab model's ε (Eq. 64) uses ``lab_modes``
@@ -177,7 +190,7 @@ def shaping_account(
         if result is None:
             progress(f"shaping: {label}, n = {modes}, N = {intervals} ...")
             t0 = time.perf_counter()
-            result = _optimum(key, system, modes, basis, intervals, comfort)
+            result = _optimum(key, case, modes, basis, intervals, comfort)
             solves[key] = {"time_s": time.perf_counter() - t0}
         check_instance(f"optima[{key!r}]", result, OptimalResult)
         profiles[key] = result.profile
@@ -251,6 +264,7 @@ def shaping_account(
         row["epsilon_percent"] = c.energy_error_percent
         row["lab_prototype_residual_energy_J"] = s["prototype_energy_end_J"]
         row["lab_predicted_residual_energy_J"] = s["predicted_energy_end_J"]
+        row["lab_predicted_ratio"] = s["predicted_energy_end_J"] / s["predicted_energy_start_J"]
         if model_quintic is None:
             model_quintic = s
         row["lab_prototype_gain_percent"] = 100 * (
@@ -451,6 +465,26 @@ def shaping_html(data: dict[str, Any], figure_dir: Path) -> str:
         f"{_fmt(m['bending_factor'])} and {_fmt(p['bending_factor'])}. The same mismatch "
         "turns the phase of the vibration over the trip (last column), and an optimum's gain "
         "rests on that phase.</p>"
+    )
+    j = by_key["joint"]
+    same_sign = j["lab_predicted_gain_percent"] * j["lab_prototype_gain_percent"] > 0
+    close = (
+        same_sign and 0.5 <= j["lab_predicted_gain_percent"] / j["lab_prototype_gain_percent"] <= 2
+    )
+    verdict = (
+        "the lab would confirm it, within a factor of two"
+        if close
+        else "the lab would see the sign of the gain, not its size"
+        if same_sign
+        else "the lab would still not see it"
+    )
+    text += (
+        f"<p>Planned for prototype and model together (the sum of the two residual energies, "
+        f"each over its quintic's), the comfortable optimum gains "
+        f"{_fmt(j['lab_prototype_gain_percent'], 3)} % on the prototype where the model predicts "
+        f"{_fmt(j['lab_predicted_gain_percent'], 3)} % (planned for the prototype alone: "
+        f"{_fmt(c['lab_prototype_gain_percent'], 3)} % and {_fmt(c['lab_predicted_gain_percent'], 3)} %): "
+        f"{verdict}.</p>"
     )
     text += (
         f"<p>Settings: optima planned with n = {s['modes']} ({s['basis']} basis), N = "

@@ -53,6 +53,7 @@ __all__ = [
     "COMFORT",
     "OBJECTIVES",
     "Comfort",
+    "Companion",
     "OptimalResult",
     "OptimizationError",
     "optimize_profile",
@@ -83,6 +84,25 @@ class Comfort:
 
 
 COMFORT = Comfort()
+
+
+@dataclass(frozen=True)
+class Companion:
+    """A second system that runs the same profile scaled, p_c(t_c) = λ p(t_c/τ) (a lab
+    model under Eq. 51: λ = ``length_ratio``, τ = ``time_ratio``, e.g. of
+    :func:`planning.scaled.table6_similarity`), with its own disturbance. With a companion
+    the final-energy objective becomes E(T)/E_w + ``weight`` E_c(τT)/E_c,w, each residual
+    energy over its warm start's: a profile planned for both."""
+
+    system: System
+    length_ratio: float
+    time_ratio: float
+    weight: float = 1.0
+
+    def __post_init__(self) -> None:
+        check_positive("length_ratio", self.length_ratio, "")
+        check_positive("time_ratio", self.time_ratio, "")
+        check_positive("weight", self.weight, "")
 
 
 class OptimizationError(ProfileError):
@@ -272,6 +292,7 @@ def optimize_profile(
     print_level: int = 0,
     robust_metrics: bool = False,
     comfort: Comfort | None = None,
+    companion: Companion | None = None,
 ) -> OptimalResult:
     """A rest-to-rest profile over the system's travel that minimises ``objective``:
 
@@ -290,7 +311,9 @@ def optimize_profile(
     ``comfort_weight`` adds w ∫ u² dt of the control (the jerk, or the snap) to any
     objective. ``comfort`` (e.g. :data:`COMFORT`) bounds the cruise's peak-to-peak
     acceleration and the jerk's total variation (see the module's docstring); None leaves
-    them free (research). T defaults to the quintic's flight time. Warm start: the quintic.
+    them free (research). ``companion`` (final-energy only) plans for a second, scaled
+    system too (:class:`Companion`). T defaults to the quintic's flight time. Warm start:
+    the quintic.
     A solve that IPOPT does not report as successful raises OptimizationError.
     """
     e = system.elevator
@@ -345,6 +368,14 @@ def optimize_profile(
         cost = T
     else:
         cost = final
+    companion_final = None
+    if companion is not None:
+        if objective != "final-energy":
+            raise ProfileError(f"companion: only for objective 'final-energy', not {objective!r}")
+        companion_final = _companion_energy(companion, modes, basis, U, T_ref, N, order)
+        warm = ca.DM(_warm_start(system, N, T_ref, order=order))
+        ends = ca.Function("ends", [U], [final, companion_final])(warm)
+        cost = final / float(ends[0]) + companion.weight * companion_final / float(ends[1])
     if comfort_weight:
         cost = cost + comfort_weight * h * ca.sumsqr(U)
     g = [pos[-1] - e.travel_m, *nodes[-1][1:]]
@@ -447,6 +478,12 @@ def optimize_profile(
     warm = _warm_start(system, N, T_ref, order=order)
     quintic_start = warm if objective != "min-time" else np.r_[warm, T_ref]
     E_q = float(evaluate(quintic_start)[0])
+    if companion_final is not None:
+        values = ca.Function("companion", [U], [companion_final])
+        companion_info = {
+            "residual_energy_nlp_J": float(values(u)),
+            "warm_start_residual_energy_nlp_J": float(values(warm)),
+        }
     robust = {}
     if amplification is not None:
         for label, controls, duration in (
@@ -477,8 +514,33 @@ def optimize_profile(
             "duration_s": T_opt,
             "amplification": robust,
             "comfort": comfort_info or None,
+            "companion": companion_info if companion_final is not None else None,
         },
     )
+
+
+def _companion_energy(
+    companion: Companion, modes: int, basis: str, U: ca.MX, T: float, N: int, order: int
+) -> ca.MX:
+    """The companion's residual energy under the scaled controls: the car's states scale by
+    λ/τ^k (k = 0, 1, 2, ...), the control (the order-th derivative) by λ/τ^order, the
+    interval by τ."""
+    system = companion.system
+    e = system.elevator
+    model = CableModel(system, modes, basis)
+    h = companion.time_ratio * T / N
+    interval = _interval_function(model, _substeps(model, h), order)
+    x0 = np.concatenate(
+        [
+            [0.0] * order,
+            model.initial_state(
+                e.initial_length_m, 0.0, quartic_disturbance(system.disturbance.amplitude_m)
+            ),
+        ]
+    )
+    scale = companion.length_ratio / companion.time_ratio**order
+    end = interval.mapaccum("companion", N)(x0, scale * U.T, ca.repmat(h, 1, N))[:, -1]
+    return model.energy(end[order:], ca.DM([e.final_length_m, 0.0, 0.0]))
 
 
 @dataclass(frozen=True)

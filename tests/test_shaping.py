@@ -135,6 +135,33 @@ def test_transition_matrix_against_simulation_and_liouville(case):
     assert values.min() <= ratio <= values.max()
 
 
+def _lab(case):
+    from hoistcable.planning.optimal import Companion
+    from hoistcable.planning.scaled import table6_similarity
+
+    s = table6_similarity(case)
+    return Companion(case.model, s.length_ratio, s.time_ratio)
+
+
+def test_a_companion_that_is_the_system_itself_changes_nothing(case):
+    """With the prototype as its own companion (λ = τ = 1) the objective is 2 E(T)/E_w: the
+    same optimum as E(T) alone, and the companion's energies are the system's."""
+    from hoistcable.planning.optimal import Companion, optimize_profile
+
+    system = case.prototype
+    small = {"modes": 4, "intervals": 40}
+    alone = optimize_profile(system, **small)
+    twice = optimize_profile(system, companion=Companion(system, 1.0, 1.0), **small)
+    info = twice.info["companion"]
+    # the same NLP model on both sides: equal to rounding
+    assert info["residual_energy_nlp_J"] == pytest.approx(twice.residual_energy_nlp_J, rel=1e-12)
+    assert info["warm_start_residual_energy_nlp_J"] == pytest.approx(
+        twice.quintic_residual_energy_nlp_J, rel=1e-12
+    )
+    # a scaled objective has the same minimiser; IPOPT's tolerance 1e-8 on a scale of 2
+    assert twice.residual_energy_nlp_J == pytest.approx(alone.residual_energy_nlp_J, rel=1e-5)
+
+
 @pytest.mark.slow
 def test_shaping_account_agrees_with_verify_optimal(case, tmp_path):
     from hoistcable.analysis.shaping import shaping_account, shaping_html
@@ -148,6 +175,7 @@ def test_shaping_account_agrees_with_verify_optimal(case, tmp_path):
         "comfortable": optimize_profile(system, comfort=COMFORT, **small),
         "free": optimize_profile(system, **small),
         "structured": optimize_structured(system, max_jerk_m_s3=1.5, **small),
+        "joint": optimize_profile(system, comfort=COMFORT, companion=_lab(case), **small),
     }
     data = shaping_account(case, basis="clamped", check_modes=8, optima=optima, **small)
     rows = {r["key"]: r for r in data["profiles"]}
