@@ -54,7 +54,7 @@ from hoistcable.symbolic.transition import (
     transition_matrix,
 )
 
-__all__ = ["OPTIMA", "shaping_account", "shaping_html", "transit_time_s"]
+__all__ = ["OPTIMA", "residual_split", "shaping_account", "shaping_html", "transit_time_s"]
 
 # the optima of the account: key -> label
 OPTIMA = {
@@ -101,6 +101,68 @@ def _spread(values: np.ndarray) -> dict[str, float]:
         "worst": float(values.max()),
         "best": float(values.min()),
         "geometric_mean": float(np.exp(np.mean(np.log(values)))),
+    }
+
+
+def residual_split(
+    model: CableModel, profile: PiecewiseProfile, *, low_modes: int = LOW_MODES
+) -> dict[str, Any]:
+    """The residual energy of the model's system under ``profile`` from its disturbance
+    (Eq. 62), through the transition matrix: E(T), its adiabatic part E_ad = Σ E_k(0) r_k,
+    the profile's part E(T)/E_ad − 1, the first modes' energies against their adiabatic
+    values, and the amplification E(T)/E(0) over all states of the lowest ``low_modes``
+    modes and over all 2n states (mean, worst, best, geometric mean), with log det A."""
+    system = model.system
+    e = system.elevator
+    l0, l1 = e.initial_length_m, e.final_length_m
+    x0 = model.initial_state(l0, 0.0, quartic_disturbance(system.disturbance.amplitude_m))
+    start, end = frozen_modes(model, l0), frozen_modes(model, l1)
+    ratios = end.omega_rad_s / start.omega_rad_s
+    E0_modes = start.energies_J(model, x0)
+    E0 = float(E0_modes.sum())
+    E_ad = float(E0_modes @ ratios)
+    phi = transition_matrix(model, car_motion(profile, l0), profile.end_time_s)
+    ET_modes = end.energies_J(model, phi @ x0)
+    ET = float(ET_modes.sum())
+    low_states = start.unit_states(model, min(low_modes, model.n))
+    all_states = np.linalg.eigvalsh(amplification_matrix(model, phi, l0, l1))
+    low_values = np.linalg.eigvalsh(amplification_matrix(model, phi, l0, l1, low_states))
+    return {
+        "flight_time_s": profile.duration_s,
+        "residual_energy_J": ET,
+        "initial_energy_J": E0,
+        "ratio_simulated": ET / E0,
+        "ratio_adiabatic": E_ad / E0,
+        "profile_part_percent": 100 * (ET / E_ad - 1),
+        "mode_energy_J": ET_modes[:SHOWN_MODES].tolist(),
+        "mode_adiabatic_J": (E0_modes * ratios)[:SHOWN_MODES].tolist(),
+        "amplification_low_modes": _spread(low_values),
+        "amplification_all_states": _spread(all_states),
+        "log_det_amplification": float(np.sum(np.log(all_states))),
+        "cruise_peak_to_peak_m_s2": ride_quality(profile).cruise_peak_to_peak_m_s2,
+    }
+
+
+def _adiabatic(model: CableModel) -> dict[str, Any]:
+    """The adiabatic prediction for the model's system and disturbance, and its parts."""
+    system = model.system
+    e = system.elevator
+    l0, l1 = e.initial_length_m, e.final_length_m
+    x0 = model.initial_state(l0, 0.0, quartic_disturbance(system.disturbance.amplitude_m))
+    start = frozen_modes(model, l0)
+    ratios = adiabatic_ratios(model, l0, l1)
+    E0_modes = start.energies_J(model, x0)
+    E0 = float(E0_modes.sum())
+    return {
+        "initial_energy_J": E0,
+        "adiabatic_energy_J": float(E0_modes @ ratios),
+        "ratio": float(E0_modes @ ratios) / E0,
+        "mode_energy_fraction": (E0_modes / E0)[:SHOWN_MODES].tolist(),
+        "mode_ratios": ratios[:SHOWN_MODES].tolist(),
+        "low_mode_ratios": ratios[: min(LOW_MODES, model.n)].tolist(),
+        "length_ratio": l0 / l1,
+        "transit_time_ratio": transit_time_s(system, l0) / transit_time_s(system, l1),
+        "log_det_bound": float(2 * np.sum(np.log(ratios))),
     }
 
 
@@ -175,7 +237,7 @@ def shaping_account(
     check_count("intervals", intervals)
     check_modes = 2 * modes if check_modes is None else check_count("check_modes", check_modes)
     lab_modes = modes if lab_modes is None else check_count("lab_modes", lab_modes)
-    started = time.perf_counter()
+    started, cpu = time.perf_counter(), time.process_time()
     system = case.prototype
     e = system.elevator
     quintic = named_profile(case, "quintic", "prototype")
@@ -209,40 +271,10 @@ def shaping_account(
 
     progress(f"shaping: transition matrices, n = {check_modes} ...")
     model = CableModel(system, check_modes, basis)
-    l0, l1 = e.initial_length_m, e.final_length_m
-    x0 = model.initial_state(l0, 0.0, quartic_disturbance(system.disturbance.amplitude_m))
-    start, end = frozen_modes(model, l0), frozen_modes(model, l1)
-    ratios = end.omega_rad_s / start.omega_rad_s
-    E0_modes = start.energies_J(model, x0)
-    E0 = float(E0_modes.sum())
-    E_ad = float(E0_modes @ ratios)
-    low = min(LOW_MODES, check_modes)
-    low_states = start.unit_states(model, low)
-    rows = []
-    for key, profile in profiles.items():
-        phi = transition_matrix(model, car_motion(profile, l0), profile.end_time_s)
-        xT = phi @ x0
-        ET_modes = end.energies_J(model, xT)
-        ET = float(ET_modes.sum())
-        all_states = np.linalg.eigvalsh(amplification_matrix(model, phi, l0, l1))
-        low_values = np.linalg.eigvalsh(amplification_matrix(model, phi, l0, l1, low_states))
-        rows.append(
-            {
-                "key": key,
-                "profile": labels[key],
-                "flight_time_s": profile.duration_s,
-                "residual_energy_J": ET,
-                "ratio_simulated": ET / E0,
-                "ratio_adiabatic": E_ad / E0,
-                "profile_part_percent": 100 * (ET / E_ad - 1),
-                "mode_energy_J": ET_modes[:SHOWN_MODES].tolist(),
-                "mode_adiabatic_J": (E0_modes * ratios)[:SHOWN_MODES].tolist(),
-                "amplification_low_modes": _spread(low_values),
-                "amplification_all_states": _spread(all_states),
-                "log_det_amplification": float(np.sum(np.log(all_states))),
-                "cruise_peak_to_peak_m_s2": ride_quality(profile).cruise_peak_to_peak_m_s2,
-            }
-        )
+    rows = [
+        {"key": key, "profile": labels[key], **residual_split(model, profile)}
+        for key, profile in profiles.items()
+    ]
     E_q = rows[0]["residual_energy_J"]
     for row in rows:
         row["gain_percent"] = 100 * (1 - row["residual_energy_J"] / E_q)
@@ -282,26 +314,17 @@ def shaping_account(
             "intervals": intervals,
             "check_modes": check_modes,
             "lab_modes": lab_modes,
-            "low_modes": low,
+            "low_modes": min(LOW_MODES, check_modes),
             "cruise_peak_to_peak_bound_m_s2": comfort.cruise_peak_to_peak_m_s2,
             "jerk_variation_bound": comfort.jerk_variation,
             "structured_max_jerk_m_s3": STRUCTURED_MAX_JERK_M_S3,
         },
-        "adiabatic": {
-            "initial_energy_J": E0,
-            "adiabatic_energy_J": E_ad,
-            "ratio": E_ad / E0,
-            "mode_energy_fraction": (E0_modes / E0)[:SHOWN_MODES].tolist(),
-            "mode_ratios": ratios[:SHOWN_MODES].tolist(),
-            "low_mode_ratios": ratios[:low].tolist(),
-            "length_ratio": l0 / l1,
-            "transit_time_ratio": transit_time_s(system, l0) / transit_time_s(system, l1),
-            "log_det_bound": float(2 * np.sum(np.log(ratios))),
-        },
+        "adiabatic": _adiabatic(model),
         "profiles": rows,
         "solves": solves,
         "lab": {"frequencies": frequencies, "phase_rad": phases},
         "time_s": time.perf_counter() - started,
+        "cpu_time_s": time.process_time() - cpu,
     }
 
 
@@ -491,6 +514,6 @@ def shaping_html(data: dict[str, Any], figure_dir: Path) -> str:
         f"{s['intervals']}, comfort bound {s['cruise_peak_to_peak_bound_m_s2']} m/s² and jerk "
         f"variation {s['jerk_variation_bound']} x the quintic's, the structured one under |j| ≤ "
         f"{s['structured_max_jerk_m_s3']} m/s³; re-simulated at n = {s['check_modes']}; lab "
-        f"at n = {s['lab_modes']}. Computed in {_fmt(data['time_s'], 3)} s.</p>"
+        f"at n = {s['lab_modes']}. Computed in {_fmt(data['time_s'], 3)} s ({_fmt(data['cpu_time_s'], 3)} s of CPU).</p>"
     )
     return text

@@ -73,14 +73,19 @@ class Comfort:
     the jerk's total variation ∫|dj| over the trip (its jumps included, from rest to rest)
     as a multiple of the quintic's, 8 j_peak (four pulses 0 → ±j_peak → 0); the default 2
     leaves room for four more such pulses and excludes the bang-bang pumping of the
-    unconstrained optimum (tens of jumps by 2 j_max)."""
+    unconstrained optimum (tens of jumps by 2 j_max). ``acceleration_phase_s``: the
+    length of the acceleration (and the deceleration) phase that the cruise bound leaves
+    out; default t3 of the quintic stretched to the flight time."""
 
     cruise_peak_to_peak_m_s2: float = 0.1
     jerk_variation: float = 2.0
+    acceleration_phase_s: float | None = None
 
     def __post_init__(self) -> None:
         check_positive("cruise_peak_to_peak_m_s2", self.cruise_peak_to_peak_m_s2, "m/s^2")
         check_positive("jerk_variation", self.jerk_variation, "(multiple of the quintic's)")
+        if self.acceleration_phase_s is not None:
+            check_positive("acceleration_phase_s", self.acceleration_phase_s, "s")
 
 
 COMFORT = Comfort()
@@ -418,7 +423,9 @@ def optimize_profile(
     core = x
     comfort_info: dict[str, Any] = {}
     if comfort is not None:
-        window_s = quintic.breakpoints_s[3] * T_ref / quintic.duration_s
+        window_s = comfort.acceleration_phase_s or (
+            quintic.breakpoints_s[3] * T_ref / quintic.duration_s
+        )
         cruise = [
             k for k in range(N + 1) if window_s - 1e-9 <= k * T_ref / N <= T_ref - window_s + 1e-9
         ]
