@@ -456,7 +456,12 @@ def shaping_html(data: dict[str, Any], figure_dir: Path) -> str:
     text += (
         f"<p>The comfortable optimum's mean amplification is {_fmt(c['amplification_low_modes']['mean'])} "
         f"against the quintic's {_fmt(q['amplification_low_modes']['mean'])}, its worst "
-        f"{_fmt(c['amplification_low_modes']['worst'])} against {_fmt(q['amplification_low_modes']['worst'])}.</p>"
+        f"{_fmt(c['amplification_low_modes']['worst'])} against {_fmt(q['amplification_low_modes']['worst'])}. "
+        f"Over all {2 * s['check_modes']} states of the basis (as the robust objective takes them, "
+        "the basis's boundary-layer functions included, whose own ratios are larger): mean "
+        f"{_fmt(c['amplification_all_states']['mean'])} against {_fmt(q['amplification_all_states']['mean'])}, "
+        f"worst {_fmt(c['amplification_all_states']['worst'])} against "
+        f"{_fmt(q['amplification_all_states']['worst'])}.</p>"
     )
     text += "<p>The lab model's prediction of each profile (Table 6 scaling, Eq. 64):</p>"
     text += _table(
