@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from hoistcable.analysis.comparison import compare_model_with_prototype
+from hoistcable.analysis.fanout import fan_out_values
 from hoistcable.planning.catalog import named_profile
 from hoistcable.planning.limits import check_count, check_instance
 from hoistcable.planning.metrics import ride_quality
@@ -44,6 +45,7 @@ from hoistcable.planning.ruckig_trajectory import ruckig_for
 from hoistcable.planning.scaled import scale_profile, table6_similarity
 from hoistcable.planning.structured import optimize_structured
 from hoistcable.symbolic.cable import CableModel
+from hoistcable.symbolic.errors import ParameterError
 from hoistcable.symbolic.parameters import Case, System
 from hoistcable.symbolic.simulation import quartic_disturbance
 from hoistcable.symbolic.tension import top_of_car_tension
@@ -208,6 +210,54 @@ def _phase_rad(case: Case, profile: PiecewiseProfile, modes: int, basis: str) ->
     return out
 
 
+def _profile_task(task: dict[str, Any]) -> dict[str, Any]:
+    """One profile of the account, run on a worker: its optimum when it has none yet, then
+    its residual split at ``check_modes`` and the lab model's prediction of it."""
+    cpu = time.process_time()
+    case, key = task["case"], task["key"]
+    result, solve = task["result"], {}
+    if task["profile"] is None and result is None:
+        t0 = time.perf_counter()
+        result = _optimum(
+            key, case, task["modes"], task["basis"], task["intervals"], task["comfort"]
+        )
+        solve["time_s"] = time.perf_counter() - t0
+    profile = task["profile"] if result is None else result.profile
+    if result is not None:
+        solve.update(
+            {
+                "iterations": result.iterations,
+                "modes": result.modes,
+                "intervals": result.intervals,
+                "residual_energy_nlp_J": result.residual_energy_nlp_J,
+                "gain_nlp_percent": result.summary()["gain_nlp_percent"],
+                "max_jerk_m_s3": result.info["max_jerk_m_s3"],
+            }
+        )
+    model = CableModel(case.prototype, task["check_modes"], task["basis"])
+    row = {"key": key, "profile": task["label"], **residual_split(model, profile)}
+    c = compare_model_with_prototype(
+        case,
+        modes=task["lab_modes"],
+        basis=task["basis"],
+        intervals=400,
+        prototype_profile=profile,
+        model_profile=scale_profile(profile, table6_similarity(case)),
+    )
+    s = c.summary()
+    row["epsilon_percent"] = c.energy_error_percent
+    row["lab_prototype_residual_energy_J"] = s["prototype_energy_end_J"]
+    row["lab_predicted_residual_energy_J"] = s["predicted_energy_end_J"]
+    row["lab_predicted_ratio"] = s["predicted_energy_end_J"] / s["predicted_energy_start_J"]
+    phase = _phase_rad(case, profile, task["lab_modes"], task["basis"])
+    return {
+        "row": row,
+        "solve": solve or None,
+        "phase": phase,
+        "cpu_time_s": time.process_time() - cpu,
+    }
+
+
 def shaping_account(
     case: Case,
     *,
@@ -219,6 +269,8 @@ def shaping_account(
     comfort: Comfort = COMFORT,
     optima: Mapping[str, OptimalResult] | None = None,
     progress: Callable[[str], None] = lambda s: None,
+    workers: int | None = None,
+    scheduler: str | None = None,
 ) -> dict[str, Any]:
     """Every number of the section "What shaping can and cannot do" for the case's
     prototype at its quintic's flight time (JSON-able).
@@ -230,83 +282,70 @@ def shaping_account(
     re-simulated at ``check_modes`` (default 2 ``modes``) through its transition matrix:
     E(T) of the paper's disturbance, its adiabatic part, and the amplification over the
     initial states of the lowest modes. The lab model's ε (Eq. 64) uses ``lab_modes``
-    (default ``modes``) for both systems, as :func:`analysis.comparison` does.
+    (default ``modes``) for both systems, as :func:`analysis.comparison` does. The
+    profiles run in parallel through :func:`analysis.fanout.fan_out` (``workers``: default
+    one per core; or a running ``scheduler``).
     """
     check_instance("case", case, Case)
     check_count("modes", modes)
     check_count("intervals", intervals)
     check_modes = 2 * modes if check_modes is None else check_count("check_modes", check_modes)
     lab_modes = modes if lab_modes is None else check_count("lab_modes", lab_modes)
-    started, cpu = time.perf_counter(), time.process_time()
-    system = case.prototype
-    e = system.elevator
-    quintic = named_profile(case, "quintic", "prototype")
-    profiles: dict[str, PiecewiseProfile] = {
-        "quintic": quintic,
-        "ruckig": ruckig_for(e, quintic.peak_jerk_m_s3),
-    }
-    labels = {"quintic": "quintic (Table 5)", "ruckig": "ruckig, the quintic's jerk"}
-    solves: dict[str, Any] = {}
-    for key, label in OPTIMA.items():
-        result = (optima or {}).get(key)
-        if result is None:
-            progress(f"shaping: {label}, n = {modes}, N = {intervals} ...")
-            t0 = time.perf_counter()
-            result = _optimum(key, case, modes, basis, intervals, comfort)
-            solves[key] = {"time_s": time.perf_counter() - t0}
+    for key, result in (optima or {}).items():
+        if key not in OPTIMA:
+            raise ParameterError("optima", key, "must be one of " + ", ".join(OPTIMA))
         check_instance(f"optima[{key!r}]", result, OptimalResult)
-        profiles[key] = result.profile
-        labels[key] = label
-        solves.setdefault(key, {})
-        solves[key].update(
-            {
-                "iterations": result.iterations,
-                "modes": result.modes,
-                "intervals": result.intervals,
-                "residual_energy_nlp_J": result.residual_energy_nlp_J,
-                "gain_nlp_percent": result.summary()["gain_nlp_percent"],
-                "max_jerk_m_s3": result.info["max_jerk_m_s3"],
-            }
-        )
-
-    progress(f"shaping: transition matrices, n = {check_modes} ...")
-    model = CableModel(system, check_modes, basis)
-    rows = [
-        {"key": key, "profile": labels[key], **residual_split(model, profile)}
-        for key, profile in profiles.items()
+    started, cpu = time.perf_counter(), time.process_time()
+    e = case.prototype.elevator
+    quintic = named_profile(case, "quintic", "prototype")
+    common = {
+        "case": case,
+        "modes": modes,
+        "basis": basis,
+        "intervals": intervals,
+        "comfort": comfort,
+        "check_modes": check_modes,
+        "lab_modes": lab_modes,
+    }
+    tasks = [
+        {**common, "key": "quintic", "label": "quintic (Table 5)", "profile": quintic},
+        {
+            **common,
+            "key": "ruckig",
+            "label": "ruckig, the quintic's jerk",
+            "profile": ruckig_for(e, quintic.peak_jerk_m_s3),
+        },
     ]
-    E_q = rows[0]["residual_energy_J"]
+    tasks += [
+        {**common, "key": key, "label": label, "profile": None} for key, label in OPTIMA.items()
+    ]
+    for task in tasks:
+        task["result"] = (optima or {}).get(task["key"])
+    progress(
+        f"shaping: {len(tasks)} profiles (optima planned with n = {modes}, N = {intervals}), "
+        f"re-simulated at n = {check_modes}, the lab at n = {lab_modes} ..."
+    )
+    outcomes = fan_out_values(
+        _profile_task,
+        tasks,
+        workers=workers,
+        scheduler=scheduler,
+        progress=progress,
+        label=lambda task: f"shaping: {task['key']}",
+    )
+    rows = [o["row"] for o in outcomes]
+    quintic_row = rows[0]
     for row in rows:
-        row["gain_percent"] = 100 * (1 - row["residual_energy_J"] / E_q)
-
-    progress(f"shaping: the lab model's prediction of each profile, n = {lab_modes} ...")
-    similarity = table6_similarity(case)
-    model_quintic = None
-    for row in rows:
-        profile = profiles[row["key"]]
-        c = compare_model_with_prototype(
-            case,
-            modes=lab_modes,
-            basis=basis,
-            intervals=400,
-            prototype_profile=profile,
-            model_profile=scale_profile(profile, similarity),
+        row["gain_percent"] = 100 * (
+            1 - row["residual_energy_J"] / quintic_row["residual_energy_J"]
         )
-        s = c.summary()
-        row["epsilon_percent"] = c.energy_error_percent
-        row["lab_prototype_residual_energy_J"] = s["prototype_energy_end_J"]
-        row["lab_predicted_residual_energy_J"] = s["predicted_energy_end_J"]
-        row["lab_predicted_ratio"] = s["predicted_energy_end_J"] / s["predicted_energy_start_J"]
-        if model_quintic is None:
-            model_quintic = s
-        row["lab_prototype_gain_percent"] = 100 * (
-            1 - s["prototype_energy_end_J"] / model_quintic["prototype_energy_end_J"]
-        )
-        row["lab_predicted_gain_percent"] = 100 * (
-            1 - s["predicted_energy_end_J"] / model_quintic["predicted_energy_end_J"]
-        )
-    frequencies = _lab_frequencies(case, lab_modes, basis)
-    phases = {key: _phase_rad(case, profiles[key], lab_modes, basis) for key in profiles}
+        for side in ("prototype", "predicted"):
+            row[f"lab_{side}_gain_percent"] = 100 * (
+                1
+                - row[f"lab_{side}_residual_energy_J"]
+                / quintic_row[f"lab_{side}_residual_energy_J"]
+            )
+    solves = {t["key"]: o["solve"] for t, o in zip(tasks, outcomes, strict=True) if o["solve"]}
     return {
         "settings": {
             "modes": modes,
@@ -319,12 +358,16 @@ def shaping_account(
             "jerk_variation_bound": comfort.jerk_variation,
             "structured_max_jerk_m_s3": STRUCTURED_MAX_JERK_M_S3,
         },
-        "adiabatic": _adiabatic(model),
+        "adiabatic": _adiabatic(CableModel(case.prototype, check_modes, basis)),
         "profiles": rows,
         "solves": solves,
-        "lab": {"frequencies": frequencies, "phase_rad": phases},
+        "lab": {
+            "frequencies": _lab_frequencies(case, lab_modes, basis),
+            "phase_rad": {t["key"]: o["phase"] for t, o in zip(tasks, outcomes, strict=True)},
+        },
         "time_s": time.perf_counter() - started,
-        "cpu_time_s": time.process_time() - cpu,
+        # this process's and the workers' (the C compiler's children not counted)
+        "cpu_time_s": time.process_time() - cpu + sum(o["cpu_time_s"] for o in outcomes),
     }
 
 
