@@ -56,6 +56,7 @@ __all__ = [
     "COMFORT",
     "OBJECTIVES",
     "Comfort",
+    "Companion",
     "OptimalResult",
     "OptimizationError",
     "PlanFamily",
@@ -77,17 +78,41 @@ class Comfort:
     the jerk's total variation ∫|dj| over the trip (its jumps included, from rest to rest)
     as a multiple of the quintic's, 8 j_peak (four pulses 0 → ±j_peak → 0); the default 2
     leaves room for four more such pulses and excludes the bang-bang pumping of the
-    unconstrained optimum (tens of jumps by 2 j_max)."""
+    unconstrained optimum (tens of jumps by 2 j_max). ``acceleration_phase_s``: the
+    length of the acceleration (and the deceleration) phase that the cruise bound leaves
+    out; default t3 of the quintic stretched to the flight time."""
 
     cruise_peak_to_peak_m_s2: float = 0.1
     jerk_variation: float = 2.0
+    acceleration_phase_s: float | None = None
 
     def __post_init__(self) -> None:
         check_positive("cruise_peak_to_peak_m_s2", self.cruise_peak_to_peak_m_s2, "m/s^2")
         check_positive("jerk_variation", self.jerk_variation, "(multiple of the quintic's)")
+        if self.acceleration_phase_s is not None:
+            check_positive("acceleration_phase_s", self.acceleration_phase_s, "s")
 
 
 COMFORT = Comfort()
+
+
+@dataclass(frozen=True)
+class Companion:
+    """A second system that runs the same profile scaled, p_c(t_c) = λ p(t_c/τ) (a lab
+    model under Eq. 51: λ = ``length_ratio``, τ = ``time_ratio``, e.g. of
+    :func:`planning.scaled.table6_similarity`), with its own disturbance. With a companion
+    the final-energy objective becomes E(T)/E_w + ``weight`` E_c(τT)/E_c,w, each residual
+    energy over its warm start's: a profile planned for both."""
+
+    system: System
+    length_ratio: float
+    time_ratio: float
+    weight: float = 1.0
+
+    def __post_init__(self) -> None:
+        check_positive("length_ratio", self.length_ratio, "")
+        check_positive("time_ratio", self.time_ratio, "")
+        check_positive("weight", self.weight, "")
 
 
 class OptimizationError(ProfileError):
@@ -290,6 +315,7 @@ class _Problem:
     build: float
     last: dict[str, np.ndarray] | None = None
     warm_solver: ca.Function | None = None
+    companion_energy: ca.Function | None = None  # U -> the companion's E(T)
 
     def solve(self, cable0: np.ndarray, warm_start: str) -> tuple[dict, dict, bool]:
         """IPOPT from the quintic (the cold solver) or from the last solution with its
@@ -392,6 +418,7 @@ def optimize_profile(
     comfort: Comfort | None = None,
     initial_state: MeasuredState | None = None,
     warm_start: str = "quintic",
+    companion: Companion | None = None,
 ) -> OptimalResult:
     """A rest-to-rest profile over the system's travel that minimises ``objective``:
 
@@ -410,7 +437,9 @@ def optimize_profile(
     ``comfort_weight`` adds w ∫ u² dt of the control (the jerk, or the snap) to any
     objective. ``comfort`` (e.g. :data:`COMFORT`) bounds the cruise's peak-to-peak
     acceleration and the jerk's total variation (see the module's docstring); None leaves
-    them free (research). T defaults to the quintic's flight time. Warm start: the quintic.
+    them free (research). ``companion`` (final-energy only) plans for a second, scaled
+    system too (:class:`Companion`). T defaults to the quintic's flight time. Warm start:
+    the quintic.
     A solve that IPOPT does not report as successful raises OptimizationError.
 
     ``initial_state``: the cable's state at departure (:mod:`planning.measured_state`, in
@@ -460,6 +489,7 @@ def optimize_profile(
         "max_iter": max_iter,
         "print_level": print_level,
         "N": N,
+        "companion": companion,
     }
     key = (model.key(), *(v for k, v in setup.items() if k not in ("system", "quintic", "model")))
     problem = _PROBLEMS.get(key)
@@ -493,6 +523,7 @@ def _build_problem(
     max_iter: int,
     print_level: int,
     N: int,
+    companion: Companion | None,
 ) -> _Problem:
     """The NLP of :func:`optimize_profile` with the cable's initial state as its parameter."""
     e, n = system.elevator, model.n
@@ -523,6 +554,21 @@ def _build_problem(
         cost = T
     else:
         cost = final
+    companion_energy = None
+    if companion is not None:
+        if objective != "final-energy":
+            raise ProfileError(f"companion: only for objective 'final-energy', not {objective!r}")
+        companion_final = _companion_energy(
+            companion, model.n, model.basis.name, U, T_ref, N, order
+        )
+        companion_energy = ca.Function("companion", [U], [companion_final])
+        warm = ca.DM(_warm_start(system, N, T_ref, order=order))
+        # each residual energy over its warm start's; the prototype's depends on the
+        # initial state, the parameter
+        final_warm = ca.Function("final", [U, cable0], [final])(warm, cable0)
+        cost = final / final_warm + companion.weight * companion_final / float(
+            companion_energy(warm)
+        )
     if comfort_weight:
         cost = cost + comfort_weight * h * ca.sumsqr(U)
     g = [pos[-1] - e.travel_m, *nodes[-1][1:]]
@@ -565,7 +611,9 @@ def _build_problem(
     core = x
     comfort_info: dict[str, Any] = {}
     if comfort is not None:
-        window_s = quintic.breakpoints_s[3] * T_ref / quintic.duration_s
+        window_s = comfort.acceleration_phase_s or (
+            quintic.breakpoints_s[3] * T_ref / quintic.duration_s
+        )
         cruise = [
             k for k in range(N + 1) if window_s - 1e-9 <= k * T_ref / N <= T_ref - window_s + 1e-9
         ]
@@ -604,6 +652,7 @@ def _build_problem(
         amplification,
         comfort_info,
         build,
+        companion_energy=companion_energy,
     )
 
 
@@ -656,6 +705,12 @@ def _solve_problem(
     warm = _warm_start(system, N, T_ref, order=order)
     quintic_start = warm if objective != "min-time" else np.r_[warm, T_ref]
     E_q = float(evaluate(quintic_start, cable0)[0]) / scale**2
+    companion_info = None
+    if problem.companion_energy is not None:
+        companion_info = {
+            "residual_energy_nlp_J": float(problem.companion_energy(u)),
+            "warm_start_residual_energy_nlp_J": float(problem.companion_energy(warm)),
+        }
     robust = {}
     if amplification is not None:
         for label, controls, duration in (
@@ -688,9 +743,34 @@ def _solve_problem(
             "comfort": comfort_info or None,
             "build_reused": build == 0.0,
             "warm_start": "last" if warmed else "quintic",
+            "companion": companion_info,
         },
         initial_state=initial_state,
     )
+
+
+def _companion_energy(
+    companion: Companion, modes: int, basis: str, U: ca.MX, T: float, N: int, order: int
+) -> ca.MX:
+    """The companion's residual energy under the scaled controls: the car's states scale by
+    λ/τ^k (k = 0, 1, 2, ...), the control (the order-th derivative) by λ/τ^order, the
+    interval by τ."""
+    system = companion.system
+    e = system.elevator
+    model = CableModel(system, modes, basis)
+    h = companion.time_ratio * T / N
+    interval = _interval_function(model, _substeps(model, h), order)
+    x0 = np.concatenate(
+        [
+            [0.0] * order,
+            model.initial_state(
+                e.initial_length_m, 0.0, quartic_disturbance(system.disturbance.amplitude_m)
+            ),
+        ]
+    )
+    scale = companion.length_ratio / companion.time_ratio**order
+    end = interval.mapaccum("companion", N)(x0, scale * U.T, ca.repmat(h, 1, N))[:, -1]
+    return model.energy(end[order:], ca.DM([e.final_length_m, 0.0, 0.0]))
 
 
 @dataclass(frozen=True)
