@@ -259,8 +259,11 @@ def fan_out_values(
     **options: Any,
 ) -> list[Any]:
     """The values of :func:`fan_out` in the order of ``items``, for fans in which any failed
-    call is a fault: the first one raises a RuntimeError that names it by ``label``."""
+    call is a fault: the first one raises a RuntimeError that names it by ``label``.
+    ``workers=0`` calls the function here, in order, and lets its errors through."""
     items = list(items)
+    if options.get("workers") == 0 and options.get("scheduler") is None:
+        return [function(item) for item in items]  # in this process, one after another
     outcomes = fan_out(function, items, label=label, **options)
     for item, outcome in zip(items, outcomes, strict=True):
         if not outcome.ok:

@@ -20,6 +20,7 @@ from hoistcable.analysis.frequency_table import frequency_table
 from hoistcable.analysis.page import drive_tables_html, fmt, table
 from hoistcable.analysis.plots import plot_comparison, plot_profiles, plot_tensions
 from hoistcable.analysis.reproduction import NOT_PAPER_CASE, build_table, is_paper_case
+from hoistcable.analysis.shaping import shaping_account, shaping_figure, shaping_html
 from hoistcable.analysis.study import Study, profile_key
 from hoistcable.analysis.tension_study import tension_study
 from hoistcable.analysis.tradeoff import plot_tradeoff
@@ -522,6 +523,31 @@ def basis_convergence_section(study: Study) -> Section:
     )
     text += _convergence_html(conv)
     return Section("basis-convergence", f"Convergence on the {s.basis} basis", text, conv)
+
+
+@section("shaping")
+def shaping_section(study: Study) -> Section:
+    s = study.settings
+    data = study.result(
+        ("shaping", s.optimal_modes, s.basis, s.optimal_intervals),
+        lambda: shaping_account(
+            study.case,
+            modes=s.optimal_modes,
+            basis=s.basis,
+            intervals=s.optimal_intervals,
+            optima={"comfortable": study.optimum()},
+            progress=study.progress,
+            workers=s.workers if s.workers >= 2 else 0,
+        ),
+        "what shaping can do: the adiabatic split, the amplification over all states",
+    )
+    return Section(
+        "shaping",
+        "What shaping can and cannot do",
+        shaping_html(data),
+        data,
+        {"shaping.png": shaping_figure(data)},
+    )
 
 
 @section("export")

@@ -22,7 +22,6 @@ import html
 import math
 import time
 from collections.abc import Callable, Mapping
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -56,7 +55,14 @@ from hoistcable.symbolic.transition import (
     transition_matrix,
 )
 
-__all__ = ["OPTIMA", "residual_split", "shaping_account", "shaping_html", "transit_time_s"]
+__all__ = [
+    "OPTIMA",
+    "residual_split",
+    "shaping_account",
+    "shaping_figure",
+    "shaping_html",
+    "transit_time_s",
+]
 
 # the optima of the account: key -> label
 OPTIMA = {
@@ -432,17 +438,18 @@ def _plot_split(data: dict[str, Any]):
     return fig
 
 
-def shaping_html(data: dict[str, Any], figure_dir: Path) -> str:
-    """The section's HTML fragment; its figure is written into ``figure_dir`` (which
-    must exist) as ``shaping.png`` and linked as ``<figure_dir name>/shaping.png``."""
-    from hoistcable.analysis.plots import save_figure
+def shaping_figure(data: dict[str, Any]):
+    """The section's figure: each profile's E(T)/E(0) against the adiabatic part."""
+    return _plot_split(data)
 
-    figure_dir = Path(figure_dir)
-    save_figure(_plot_split(data), figure_dir / "shaping.png", force=True)
+
+def shaping_html(data: dict[str, Any], figure: str = "figures/shaping.png") -> str:
+    """The section's HTML fragment, its figure (:func:`shaping_figure`) linked as
+    ``figure``."""
     s, ad, rows = data["settings"], data["adiabatic"], data["profiles"]
     lab = data["lab"]["frequencies"]
     by_key = {r["key"]: r for r in rows}
-    text = f'<img src="{html.escape(figure_dir.name)}/shaping.png" alt="adiabatic split">'
+    text = f'<img src="{html.escape(figure)}" alt="adiabatic split">'
     text += (
         f"<p>The cable's energy at departure, E(0) = {_fmt(ad['initial_energy_J'])} J, is "
         f"{_fmt(100 * ad['mode_energy_fraction'][0], 3)} % in the first mode. A slowly moving "

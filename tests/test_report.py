@@ -47,6 +47,7 @@ SECTIONS = [
     "reproduction",
     "convergence",
     "basis-convergence",
+    "shaping",
     "export",
 ]
 PROFILES = 5  # quintic, ruckig at two jerks, the comfortable and the structured optimum
@@ -147,7 +148,7 @@ def test_every_section_is_present(report):
 
 def test_images_exist_and_are_png(report):
     folder, page, _ = report
-    assert len(page.images) == 4 + PROFILES  # Fig. 3, Figs. 4-5, the front, Fig. 6 each
+    assert len(page.images) == 5 + PROFILES  # Fig. 3, 4, 5, the front, shaping, Fig. 6 each
     for src in page.images:
         data = (folder / src).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n", src

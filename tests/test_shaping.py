@@ -164,7 +164,7 @@ def test_a_companion_that_is_the_system_itself_changes_nothing(case):
 
 @pytest.mark.slow
 def test_shaping_account_agrees_with_verify_optimal(case, tmp_path):
-    from hoistcable.analysis.shaping import shaping_account, shaping_html
+    from hoistcable.analysis.shaping import shaping_account, shaping_figure, shaping_html
     from hoistcable.planning.optimal import COMFORT, optimize_profile, verify_optimal
     from hoistcable.planning.structured import optimize_structured
     from hoistcable.symbolic import strict_json
@@ -194,6 +194,7 @@ def test_shaping_account_agrees_with_verify_optimal(case, tmp_path):
             data["adiabatic"]["log_det_bound"], abs=1e-3
         )
     strict_json.dumps(data)  # JSON-able
-    fragment = shaping_html(data, tmp_path)
+    fragment = shaping_html(data)
+    shaping_figure(data).savefig(tmp_path / "shaping.png")
     assert (tmp_path / "shaping.png").stat().st_size > 0
-    assert "adiabatic" in fragment
+    assert "adiabatic" in fragment and 'src="figures/shaping.png"' in fragment
