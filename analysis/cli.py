@@ -36,11 +36,24 @@ def _cmd_design(args: argparse.Namespace) -> int:
     )
     from hoistcable.symbolic.config import load_lab
 
+    if args.workers is not None and args.scheduler is not None:
+        raise ParameterError(
+            "--workers", args.workers, "sizes the embedded cluster; not with --scheduler"
+        )
     case, lab = load_case(args.config), load_lab(args.config)
     summary = design_summary(case, lab)
     if args.optimize:
         summary.update(
-            optimization_summary(case, lab, modes=args.modes, max_simulations=args.max_simulations)
+            optimization_summary(
+                case,
+                lab,
+                modes=args.modes,
+                basis=args.basis,
+                max_simulations=args.max_simulations,
+                workers=args.workers,
+                scheduler=args.scheduler,
+                progress=None if args.json else _progress,
+            )
         )
     if args.json:
         print(json.dumps(summary, indent=2))
@@ -542,13 +555,38 @@ def _parser() -> argparse.ArgumentParser:
         action="store_true",
         help="search the lab's designs for the feasible one with the smallest ε (Eq. 64)",
     )
-    p.add_argument("--modes", type=int, default=30, metavar="N", help="modes of --optimize")
+    p.add_argument(
+        "--modes",
+        type=types.modes(),
+        default=None,
+        metavar="N",
+        help="modes of --optimize (default: 10)",
+    )
+    p.add_argument(
+        "--basis",
+        choices=sorted(BASES),
+        default="layered",
+        help="trial functions of --optimize's simulations (default: layered, converged)",
+    )
     p.add_argument(
         "--max-simulations",
         type=int,
         default=200,
         metavar="N",
         help="feasible designs --optimize simulates at most (evenly spaced)",
+    )
+    p.add_argument(
+        "--scheduler",
+        metavar="tcp://HOST:PORT",
+        help="a running dask scheduler for --optimize (default: an embedded cluster)",
+    )
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        metavar="N",
+        help="worker processes of --optimize's embedded cluster (default: one per core; "
+        "0: none, in this process)",
     )
     p = command(
         "reproduce",

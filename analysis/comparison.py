@@ -110,11 +110,13 @@ def compare_with_prototype_result(
     model_profile: PiecewiseProfile | None = None,
     rtol: float = 1e-8,
     model_method: str | None = None,
+    model_step_s: float | None = None,
 ) -> Comparison:
     """The case's model under its profile (default the Table 6 profile) against a
     prototype response already simulated (:func:`simulate_prototype`): the model on the
     prototype's grid mapped by the time ratio, so that every sample compares with one of
-    the prototype's."""
+    the prototype's. ``model_step_s``: the Gauss step of the model (default
+    :func:`~symbolic.simulation.gauss_step_s`)."""
     mdl_profile = model_profile or named_profile(case, "quintic", "model")
     s = Similarity.between(case.prototype, case.model)
     model = simulate(
@@ -127,6 +129,7 @@ def compare_with_prototype_result(
         start_time_s=s.to_model("time", float(prototype.time_s[0])),
         rtol=rtol,
         method=model_method,
+        step_s=model_step_s,
     )
     predicted = {
         "time_s": s.to_prototype("time", model.time_s),
@@ -151,6 +154,7 @@ def compare_model_with_prototype(
     rtol: float = 1e-8,
     model_method: str | None = None,
     basis: str = "clamped",
+    model_step_s: float | None = None,
 ) -> Comparison:
     """Fig. 6: the prototype under its profile (default the quintic of Table 5) and the model
     under its own (default the Table 6 profile), each with its disturbance (Eqs. 62-63).
@@ -158,7 +162,8 @@ def compare_model_with_prototype(
     The model is simulated on the prototype's grid mapped by the time ratio, so that every
     sample compares with one of the prototype; ``duration_s`` (prototype time) defaults to
     the prototype profile's flight time, 38 s. Both use ``modes`` functions of ``basis``
-    (the clamped basis reproduces the paper's figure).
+    (the clamped basis reproduces the paper's figure); ``model_step_s`` is the model's
+    Gauss step (default :func:`~symbolic.simulation.gauss_step_s`).
     """
     prototype = simulate_prototype(
         case,
@@ -176,4 +181,5 @@ def compare_model_with_prototype(
         model_profile=model_profile,
         rtol=rtol,
         model_method=model_method,
+        model_step_s=model_step_s,
     )

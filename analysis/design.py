@@ -5,10 +5,10 @@ verdict (:mod:`analysis.design_checks`), and on request the optimised design
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import asdict
 from typing import Any
 
-from hoistcable.analysis.comparison import simulate_prototype
 from hoistcable.analysis.design_checks import (
     ModelDesign,
     check_design,
@@ -16,15 +16,16 @@ from hoistcable.analysis.design_checks import (
     model_system,
 )
 from hoistcable.analysis.design_search import (
+    SEARCH_BASIS,
+    SEARCH_MODES,
     DesignChoice,
     mismatch_study,
     not_runnable,
     optimize_design,
-    predicted_error_percent,
 )
 from hoistcable.symbolic.config import paper_lab
 from hoistcable.symbolic.lab import Lab
-from hoistcable.symbolic.parameters import Case, Elevator
+from hoistcable.symbolic.parameters import Case, Elevator, System
 from hoistcable.symbolic.pigroups import characteristic_pi_groups, compare_pi_groups
 from hoistcable.symbolic.scaling import Similarity, fully_scaled_model, practical_model
 
@@ -231,32 +232,55 @@ def optimization_summary(
     case: Case,
     lab: Lab | None = None,
     *,
-    modes: int = 30,
+    modes: int | None = None,
+    basis: str = SEARCH_BASIS,
     max_simulations: int = 200,
     rtol: float = 0.01,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> dict[str, Any]:
-    """``design --optimize``: the search of :func:`optimize_design`, the best design with
-    its ε, checks, pi groups and the one-at-a-time study of its mismatches, and the ε of
-    the case's [model] and of the practical design on the same basis (Eq. 51 profile, n,
-    prototype run) where they can run."""
+    """``design --optimize``: the search of :func:`optimize_design` (``modes`` default
+    :data:`SEARCH_MODES` of ``basis``), the best design with its ε, checks, pi groups and
+    the one-at-a-time study of its mismatches, and the ε of the case's [model] and of the
+    practical design on the same basis (Eq. 51 profile, n, prototype run) where they can
+    run. ``max_simulations`` bounds the time: about 0.4 s per design on two workers
+    (``benchmarks/RESULTS.md``); ``workers``, ``scheduler`` and ``progress`` go to the
+    fan-out."""
     lab = lab or paper_lab()
-    prototype = simulate_prototype(case, modes=modes)
-    result = optimize_design(
-        case, lab, modes=modes, max_simulations=max_simulations, prototype=prototype
-    )
+    modes = SEARCH_MODES if modes is None else modes
     reference: dict[str, Any] = {}
+    runnable: dict[str, System] = {}
     for key, system in (
         ("case_model", case.model),
         ("practical_design", model_system(case, practical_model(case))),
     ):
         note = not_runnable(case, design_from_case_model(case, lab, key, system), lab)
-        reference[key] = note or predicted_error_percent(case, system, prototype, modes=modes)
+        reference[key] = note
+        if not note:
+            runnable[key] = system
+    result = optimize_design(
+        case,
+        lab,
+        modes=modes,
+        basis=basis,
+        max_simulations=max_simulations,
+        others=runnable,
+        workers=workers,
+        scheduler=scheduler,
+        progress=progress,
+    )
+    reference.update(result.others)
     out: dict[str, Any] = {
         "modes": modes,
+        "basis": basis,
         "search": {
             "candidates_screened": result.screened,
             "feasible": result.feasible,
             "simulated": len(result.simulated),
+            "failed": [
+                {"parameters": asdict(choice), "error": error} for choice, error in result.failed
+            ],
             "wall_time_s": result.wall_time_s,
             "screening_time_s": result.screening_time_s,
         },
@@ -279,7 +303,7 @@ def optimization_summary(
         "parameters": _parameters(best.choice, best.design),
         "predicted_error_percent": best.error_percent,
         **verdict(case, best.design, lab, rtol=rtol),
-        "mismatch_study": mismatch_study(case, best, prototype, lab, modes=modes),
+        "mismatch_study": mismatch_study(case, best, result.prototype, lab, modes=modes),
     }
     return out
 
@@ -289,9 +313,12 @@ def format_optimization(summary: dict[str, Any]) -> str:
     s = summary["search"]
     out = [
         "",
-        f"Optimized design (n = {summary['modes']}): {s['candidates_screened']} candidates "
-        f"screened by the checks, {s['feasible']} feasible, {s['simulated']} simulated, in "
-        f"{s['wall_time_s']:.1f} s",
+        f"Optimized design ({summary['basis']} basis, n = {summary['modes']}): "
+        f"{s['candidates_screened']} candidates screened by the checks, {s['feasible']} "
+        f"feasible, {s['simulated']} simulated, in {s['wall_time_s']:.1f} s",
+    ]
+    out += [
+        f"  simulation failed: {_choice_text(f['parameters'])}: {f['error']}" for f in s["failed"]
     ]
     refs = [
         f"{DESIGN_LABELS[key]} " + (f"{value:.3f} %" if isinstance(value, float) else f"({value})")

@@ -4,9 +4,16 @@ pulley, motor and its working speed) the design that passes every check and has 
 smallest energy error ε of Eq. (64).
 
 Every choice is first screened by the checks (cheap: tensions on a time grid); only
-feasible ones are simulated (the prototype once for all of them), every one of them or,
-above ``max_simulations``, an evenly spaced selection. T0 follows from the speed by
+feasible ones are simulated, every one of them or, above ``max_simulations``, an evenly
+spaced selection, through the sweep engine (:func:`analysis.fanout.fan_out`, one call per
+design). The prototype is simulated once for all of them. T0 follows from the speed by
 Eq. (14), so T0 and the motor speed are one choice; l_end and a_max follow from Π4 and Π6.
+
+The search simulates on the layered basis (the one whose response converges, see
+:mod:`symbolic.bases`) at :data:`SEARCH_MODES` functions by the Gauss method, each design
+with the prototype run's step mapped to the model's time (:func:`search_step_s`);
+``benchmarks/RESULTS.md`` has what that costs in ε and in ranking against n = 22 and the
+default step.
 """
 
 from __future__ import annotations
@@ -15,6 +22,7 @@ import dataclasses
 import itertools
 import math
 import time
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -26,14 +34,17 @@ from hoistcable.analysis.design_checks import (
     design_profile,
     model_system,
 )
+from hoistcable.analysis.fanout import fan_out
 from hoistcable.symbolic.errors import ParameterError
 from hoistcable.symbolic.lab import Lab
 from hoistcable.symbolic.parameters import Band, Case, Drive, Elevator, System
 from hoistcable.symbolic.pigroups import characteristic_pi_groups, compare_pi_groups
-from hoistcable.symbolic.scaling import practical_design
+from hoistcable.symbolic.scaling import Similarity, practical_design
 from hoistcable.symbolic.simulation import SimulationResult
 
 __all__ = [
+    "SEARCH_BASIS",
+    "SEARCH_MODES",
     "DesignChoice",
     "Scored",
     "SearchResult",
@@ -42,7 +53,12 @@ __all__ = [
     "not_runnable",
     "optimize_design",
     "predicted_error_percent",
+    "score_design",
+    "search_step_s",
 ]
+
+SEARCH_BASIS = "layered"
+SEARCH_MODES = 10  # layered basis: the ranking of n = 22 (benchmarks/RESULTS.md)
 
 
 @dataclass(frozen=True)
@@ -105,6 +121,21 @@ def choices(lab: Lab) -> list[DesignChoice]:
     ]
 
 
+def search_step_s(case: Case, system: System, prototype: SimulationResult) -> float | None:
+    """The Gauss step of a design's simulation: the prototype run's step mapped to the
+    model's time by the time ratio (Eq. 7), so that the design takes as many steps as the
+    prototype; None (CVODES) when the prototype was not run by the Gauss method.
+
+    With Π2-Π6 matched the design's string modes are the prototype's in scaled time; its
+    stiffer bending modes (Π7) would set a finer step by the default rule
+    (:func:`~symbolic.simulation.gauss_step_s`, 16 times finer for the 578 m tower's
+    designs), which changes ε by little (``benchmarks/RESULTS.md``)."""
+    step = prototype.stats.get("step_s")
+    if step is None:
+        return None
+    return Similarity.between(case.prototype, system).to_model("time", float(step))
+
+
 def predicted_error_percent(
     case: Case,
     system: System,
@@ -113,12 +144,34 @@ def predicted_error_percent(
     modes: int,
 ) -> float:
     """ε of Eq. (64) of ``system`` under its Eq. (51) profile against the prototype's
-    simulated response (the path of ``hoistcable compare``)."""
+    simulated response (the path of ``hoistcable compare``, on the prototype's basis, with
+    the step of :func:`search_step_s`)."""
     model_case = dataclasses.replace(case, model=system)
     comparison = compare_with_prototype_result(
-        model_case, prototype, modes=modes, model_profile=design_profile(case, system)
+        model_case,
+        prototype,
+        modes=modes,
+        model_profile=design_profile(case, system),
+        model_step_s=search_step_s(case, system, prototype),
     )
     return comparison.energy_error_percent
+
+
+@dataclass(frozen=True)
+class _Scoring:
+    """One call of the fan-out: a design's system against the prototype's response (plain
+    data: the response travels without its CasADi model)."""
+
+    case: Case
+    system: System
+    prototype: SimulationResult
+    modes: int
+    label: str
+
+
+def score_design(task: _Scoring) -> float:
+    """ε of one design (run on a worker of the fan-out)."""
+    return predicted_error_percent(task.case, task.system, task.prototype, modes=task.modes)
 
 
 @dataclass(frozen=True)
@@ -139,7 +192,9 @@ class Scored:
 @dataclass(frozen=True)
 class SearchResult:
     """The best feasible design and how the search went; ``closest`` are the screened
-    designs that fail fewest checks when none passes them all."""
+    designs that fail fewest checks when none passes them all; ``failed`` the simulations
+    that failed, with their error; ``others`` the ε (or the error) of the extra designs
+    scored on the same basis, n and prototype run."""
 
     best: Scored | None
     screened: int
@@ -147,20 +202,42 @@ class SearchResult:
     simulated: list[Scored]
     closest: list[tuple[DesignChoice, list[Check]]]
     modes: int
+    basis: str
     wall_time_s: float
     screening_time_s: float
+    prototype: SimulationResult | None = None
+    failed: list[tuple[DesignChoice, str]] = dataclasses.field(default_factory=list)
+    others: dict[str, float | str] = dataclasses.field(default_factory=dict)
+
+
+def _label(choice: DesignChoice) -> str:
+    return (
+        f"{choice.material} {choice.band_width_m * 1e3:.4g}x{choice.band_thickness_m * 1e3:.3g} "
+        f"mm, l0 {choice.initial_length_m:g} m, car {choice.car_mass_kg:g} kg, "
+        f"{choice.pulley_diameter_m * 1e3:.4g} mm, {choice.motor} x{choice.motor_speed_fraction:g}"
+    )
 
 
 def optimize_design(
     case: Case,
     lab: Lab,
     *,
-    modes: int = 30,
+    modes: int = SEARCH_MODES,
+    basis: str = SEARCH_BASIS,
     max_simulations: int = 200,
     prototype: SimulationResult | None = None,
+    others: Mapping[str, System] | None = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> SearchResult:
     """Screen every choice of ``lab`` by the checks, simulate the feasible ones (at most
-    ``max_simulations``, evenly spaced over them) and return the one with the smallest ε."""
+    ``max_simulations``, evenly spaced over them) and return the one with the smallest ε.
+
+    The simulations run through :func:`~analysis.fanout.fan_out`: ``workers`` processes
+    of an embedded cluster (default one per core; 0: one after another in this process)
+    or the cluster of ``scheduler``; ``progress`` gets a line per design. ``others``
+    (name -> system) are scored in the same fan-out against the same prototype run."""
     if isinstance(max_simulations, bool) or not isinstance(max_simulations, int):
         raise ParameterError("max_simulations", max_simulations, "must be a whole number >= 1")
     if max_simulations < 1:
@@ -180,12 +257,40 @@ def optimize_design(
             failing.append((failed, choice, checks))
     screening = time.perf_counter() - started
     step = math.ceil(len(feasible) / max_simulations) if feasible else 1
-    scored = []
-    if feasible:
-        prototype = prototype or simulate_prototype(case, modes=modes)
-        for choice, design, checks in feasible[::step]:
-            error = predicted_error_percent(case, design.system, prototype, modes=modes)
-            scored.append(Scored(choice, design, checks, error))
+    selected = feasible[::step]
+    others = dict(others or {})
+    if selected or others:
+        if prototype is None:
+            prototype = simulate_prototype(case, modes=modes, basis=basis)
+        elif prototype.modes != modes or prototype.basis != basis:
+            raise ParameterError(
+                "prototype",
+                f"{prototype.basis}, n = {prototype.modes}",
+                f"must be simulated on the search's basis and n ({basis}, n = {modes})",
+            )
+    light = None if prototype is None else dataclasses.replace(prototype, model=None)
+    tasks = [_Scoring(case, d.system, light, modes, _label(c)) for c, d, _ in selected]
+    tasks += [
+        _Scoring(case, sys, light, modes, f"{name} (reference)") for name, sys in others.items()
+    ]
+    outcomes = fan_out(
+        score_design,
+        tasks,
+        workers=workers,
+        scheduler=scheduler,
+        progress=progress,
+        label=lambda task: task.label,
+    )
+    scored, failures = [], []
+    for (choice, design, checks), outcome in zip(selected, outcomes, strict=False):
+        if outcome.ok:
+            scored.append(Scored(choice, design, checks, outcome.value))
+        else:
+            failures.append((choice, outcome.error))
+    extra = {
+        name: outcome.value if outcome.ok else f"not simulated: {outcome.error}"
+        for name, outcome in zip(others, outcomes[len(selected) :], strict=True)
+    }
     best = min(scored, key=lambda s: s.error_percent) if scored else None
     failing.sort(key=lambda item: item[0])
     closest = [] if feasible else [(c, checks) for _, c, checks in failing[:3]]
@@ -196,8 +301,12 @@ def optimize_design(
         scored,
         closest,
         modes,
+        basis,
         time.perf_counter() - started,
         screening,
+        prototype,
+        failures,
+        extra,
     )
 
 

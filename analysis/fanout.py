@@ -164,7 +164,9 @@ def _client(workers: int | None, scheduler: str | None) -> Iterator[Any]:
     if workers is None:
         workers = default_workers()
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise ParameterError("--workers", workers, "must be a whole number >= 1")
+        raise ParameterError(
+            "--workers", workers, "must be a whole number >= 0 (0: the calls in this process)"
+        )
     with _workers_ignore_ctrl_c():
         cluster = LocalCluster(
             n_workers=workers,
@@ -186,6 +188,39 @@ def _client(workers: int | None, scheduler: str | None) -> Iterator[Any]:
         cluster.close()
 
 
+class _Progress:
+    """One line per finished call: done and failed of all, the time since the start and an
+    estimate of the time left from the throughput so far, and the call's label."""
+
+    def __init__(self, total: int, report: Callable[[str], None] | None, label) -> None:
+        self.total, self.report, self.label = total, report, label
+        self.began = self.started = time.perf_counter()  # started: the first call's start
+        self.done = self.failed = 0
+
+    def __call__(self, outcome: Outcome) -> None:
+        self.done += 1
+        self.failed += not outcome.ok
+        if self.report is None:
+            return
+        now = time.perf_counter()
+        left = (now - self.started) / self.done * (self.total - self.done)
+        state = "ok" if outcome.ok else f"failed: {outcome.error}"
+        text = " ".join(filter(None, (self.label(outcome.item), state)))
+        self.report(
+            f"[{self.done}/{self.total} done, {self.failed} failed, "
+            f"{format_duration(now - self.began)} elapsed, about {format_duration(left)} left] {text}"
+        )
+
+
+def _in_this_process(function: Callable[[Any], Any], item: Any, index: int) -> Outcome:
+    started = time.perf_counter()
+    try:
+        value, error = function(item), None
+    except Exception as exc:
+        value, error = None, _error_line(exc)
+    return Outcome(index, item, value, error, time.perf_counter() - started, "local")
+
+
 def fan_out(
     function: Callable[[Any], Any],
     items: Iterable[Any],
@@ -201,25 +236,39 @@ def fan_out(
 
     ``scheduler`` is the address of a running dask scheduler (``tcp://host:port``);
     without it an embedded ``LocalCluster`` of ``workers`` processes (default: one per
-    core) starts and stops here. ``on_outcome`` is called in the calling process as each
-    call finishes (to write it down at once); ``progress`` gets one line per finished call:
-    done, failed and an estimate of the time left from the throughput so far, with
-    ``label(item)``. On an interrupt (Ctrl-C) the calls still running are cancelled, the
-    cluster stops and the interrupt goes on to the caller; every outcome already passed to
-    ``on_outcome`` is kept by the caller's own means.
+    core) starts and stops here; ``workers=0`` runs the calls one after another in this
+    process, with no cluster (the serial baseline). ``on_outcome`` is called in the calling
+    process as each call finishes (to write it down at once); ``progress`` gets one line
+    per finished call: done, failed, the time elapsed and an estimate of the time left
+    from the throughput so far, with ``label(item)``. On an interrupt (Ctrl-C) the calls
+    still running are cancelled, the cluster stops and the interrupt goes on to the
+    caller; every outcome already passed to ``on_outcome`` is kept by the caller's own
+    means.
     """
-    from distributed import as_completed
-
     items = list(items)
     outcomes: dict[int, Outcome] = {}
     if not items:
         return []
+    report = _Progress(len(items), progress, label)
+
+    def finished(outcome: Outcome) -> None:
+        outcomes[outcome.index] = outcome
+        if on_outcome is not None:
+            on_outcome(outcome)
+        report(outcome)
+
+    if workers == 0 and scheduler is None:
+        for i, item in enumerate(items):
+            finished(_in_this_process(function, item, i))
+        return [outcomes[i] for i in sorted(outcomes)]
+
+    from distributed import as_completed
+
     with _client(workers, scheduler) as client:
         futures = {
             client.submit(_call, function, item, pure=False): i for i, item in enumerate(items)
         }
-        started = time.perf_counter()
-        failed = 0
+        report.started = time.perf_counter()
         try:
             for future in as_completed(futures):
                 i = futures[future]
@@ -228,20 +277,7 @@ def fan_out(
                 else:  # the worker died or the task was lost: the call has no result
                     value, error, wall, worker = None, _error_line(future.exception()), 0.0, ""
                 future.release()
-                outcome = Outcome(i, items[i], value, error, wall, worker)
-                outcomes[i] = outcome
-                failed += error is not None
-                if on_outcome is not None:
-                    on_outcome(outcome)
-                if progress is not None:
-                    done = len(outcomes)
-                    left = (time.perf_counter() - started) / done * (len(items) - done)
-                    state = "ok" if error is None else f"failed: {error}"
-                    text = " ".join(filter(None, (label(items[i]), state)))
-                    progress(
-                        f"[{done}/{len(items)} done, {failed} failed, about "
-                        f"{format_duration(left)} left] {text}"
-                    )
+                finished(Outcome(i, items[i], value, error, wall, worker))
         finally:
             pending = [f for f in futures if not f.done()]
             if pending:

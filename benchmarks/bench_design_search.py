@@ -1,17 +1,23 @@
-"""The design search of ``design --optimize``: how many candidates it screens and simulates
-in how long, against the baseline of simulating every candidate (prototype and model,
-as one ``compare`` per design would).
+"""The design search of ``design --optimize``: candidates screened and simulated, the wall
+time of the search through the sweep engine (two local workers) against the same search
+run serially in this process in the same run, and with ``--check-modes`` how well the
+search's ε (layered basis, its n, the prototype's step) ranks the designs against a finer
+simulation.
 
     HOISTCABLE_CACHE=$(mktemp -d) python benchmarks/bench_design_search.py [--config F]
 
-With an empty cache (as above) every model's native library is compiled in the run, as a
-user's first search of a new case does. The baseline is not run: it is the measured mean
-time of one prototype and one model simulation times the number of candidates.
+With an empty cache (as above) every design's compiled Gauss step is built in the run, as
+on a user's first search of a new case; the serial run comes second and finds them built,
+so the ratio is against the serial search with a warm cache (the harder baseline).
+``--check-modes N`` re-simulates every simulated design at N modes with the same step
+rule, and the best few and the references also with the default Gauss step
+(:func:`~symbolic.simulation.gauss_step_s`).
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import platform
 import time
@@ -19,42 +25,145 @@ import time
 import casadi as ca
 import numpy as np
 
-from hoistcable.analysis.comparison import simulate_prototype
-from hoistcable.analysis.design_search import optimize_design
+from hoistcable.analysis.comparison import compare_with_prototype_result, simulate_prototype
+from hoistcable.analysis.design_checks import design_from_case_model, design_profile, model_system
+from hoistcable.analysis.design_search import (
+    SEARCH_BASIS,
+    SEARCH_MODES,
+    not_runnable,
+    optimize_design,
+    predicted_error_percent,
+)
+from hoistcable.analysis.fanout import fan_out
 from hoistcable.symbolic.config import load_case, load_lab
+from hoistcable.symbolic.scaling import practical_model
+
+
+def _ranks(values: list[float]) -> np.ndarray:
+    return np.argsort(np.argsort(values)).astype(float)
+
+
+def _rescore(task: tuple) -> float:
+    """ε of a system against a prototype run; step None: the default Gauss step."""
+    case, system, prototype, modes, default_step = task
+    if not default_step:
+        return predicted_error_percent(case, system, prototype, modes=modes)
+    comparison = compare_with_prototype_result(
+        dataclasses.replace(case, model=system),
+        prototype,
+        modes=modes,
+        model_profile=design_profile(case, system),
+    )
+    return comparison.energy_error_percent
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--config", default=None)
-    parser.add_argument("--modes", type=int, default=30)
+    parser.add_argument("--modes", type=int, default=SEARCH_MODES)
+    parser.add_argument("--basis", default=SEARCH_BASIS)
     parser.add_argument("--max-simulations", type=int, default=200)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--no-serial", action="store_true", help="skip the serial baseline")
+    parser.add_argument("--check-modes", type=int, default=0)
+    parser.add_argument("--check-default-step", type=int, default=3, metavar="K")
     args = parser.parse_args()
     case, lab = load_case(args.config), load_lab(args.config)
     print(
-        f"machine: {platform.machine()}, {os.cpu_count()} cores, Python "
-        f"{platform.python_version()}, numpy {np.__version__}, casadi {ca.__version__}"
+        f"machine: {platform.machine()}, {os.cpu_count()} cores, load average "
+        f"{os.getloadavg()[0]:.1f}, Python {platform.python_version()}, numpy "
+        f"{np.__version__}, casadi {ca.__version__}"
     )
-    print(f"case: {case.name}, n = {args.modes}")
+    print(f"case: {case.name}, {args.basis} basis, n = {args.modes}")
     t0 = time.perf_counter()
-    prototype = simulate_prototype(case, modes=args.modes)
+    prototype = simulate_prototype(case, modes=args.modes, basis=args.basis)
     proto_s = time.perf_counter() - t0
-    result = optimize_design(
-        case, lab, modes=args.modes, max_simulations=args.max_simulations, prototype=prototype
-    )
+    references = {
+        name: system
+        for name, system in (
+            ("case_model", case.model),
+            ("practical_design", model_system(case, practical_model(case))),
+        )
+        if not not_runnable(case, design_from_case_model(case, lab, name, system), lab)
+    }
+    runs = {}
+    for name, workers in [("fan-out", args.workers), *([] if args.no_serial else [("serial", 0)])]:
+        t0 = time.perf_counter()
+        runs[name] = optimize_design(
+            case,
+            lab,
+            modes=args.modes,
+            basis=args.basis,
+            max_simulations=args.max_simulations,
+            prototype=prototype,
+            others=references,
+            workers=workers,
+        )
+        print(f"{name} search [s]  {time.perf_counter() - t0:.1f}", flush=True)
+    result = runs["fan-out"]
     simulating = result.wall_time_s - result.screening_time_s
-    per_model = simulating / max(len(result.simulated), 1)
-    baseline = result.screened * (proto_s + per_model)
     print(f"candidates screened by the checks  {result.screened}")
-    print(f"feasible / simulated               {result.feasible} / {len(result.simulated)}")
+    print(
+        f"feasible / simulated / failed      {result.feasible} / {len(result.simulated)} / "
+        f"{len(result.failed)}"
+    )
     print(f"screening [s]                      {result.screening_time_s:.1f}")
-    print(f"simulating [s]                     {simulating:.1f} ({per_model:.2f} s per design)")
     print(f"prototype, once [s]                {proto_s:.2f}")
+    print(
+        f"simulating, {args.workers} workers [s]         {simulating:.1f} "
+        f"({simulating / max(len(result.simulated), 1):.2f} s per design)"
+    )
     print(f"search in all [s]                  {result.wall_time_s + proto_s:.1f}")
-    print(f"baseline, every candidate compared {baseline:.0f} s (estimated)")
-    print(f"speed-up against the baseline      {baseline / (result.wall_time_s + proto_s):.1f}")
-    if result.best is not None:
-        print(f"best ε [%]                         {result.best.error_percent:.3f}")
+    if "serial" in runs:
+        serial = runs["serial"]
+        serial_sim = serial.wall_time_s - serial.screening_time_s
+        same = [a.error_percent for a in result.simulated] == [
+            b.error_percent for b in serial.simulated
+        ]
+        print(f"serial simulating [s]              {serial_sim:.1f}")
+        print(
+            f"speed-up of the fan-out            {serial_sim / simulating:.2f} (simulating), "
+            f"{(serial.wall_time_s + proto_s) / (result.wall_time_s + proto_s):.2f} (search)"
+        )
+        print(f"same ε for every design            {same}")
+    if result.best is None:
+        return
+    print(
+        f"best ε [%]                         {result.best.error_percent:.3f}  {result.best.choice}"
+    )
+    if not args.check_modes:
+        return
+    t0 = time.perf_counter()
+    fine = simulate_prototype(case, modes=args.check_modes, basis=args.basis)
+    designs = sorted(result.simulated, key=lambda s: s.error_percent)
+    tasks = [
+        (case, s.design.system, dataclasses.replace(fine, model=None), args.check_modes, False)
+        for s in designs
+    ]
+    top = [*(s.design.system for s in designs[: args.check_default_step]), *references.values()]
+    light = dataclasses.replace(fine, model=None)
+    tasks += [(case, system, light, args.check_modes, True) for system in top]
+    values = [o.value if o.ok else o.error for o in fan_out(_rescore, tasks, workers=args.workers)]
+    coarse = [s.error_percent for s in designs]
+    same_step = values[: len(designs)]
+    default = values[len(designs) :]
+    k = args.check_default_step
+    rho = np.corrcoef(_ranks(coarse), _ranks(same_step))[0, 1]
+    print(f"check at n = {args.check_modes} ({time.perf_counter() - t0:.0f} s):")
+    print(f"  rank correlation (Spearman) with n = {args.modes}: {rho:.4f}")
+    print(f"  best at n = {args.check_modes}: rank {int(np.argmin(same_step)) + 1} of the search's")
+    print(f"  max |Δε| [%-points]: {np.max(np.abs(np.subtract(same_step, coarse))):.3f}")
+    for i in range(min(k, len(designs))):
+        print(
+            f"  #{i + 1}: ε = {coarse[i]:.3f} (n = {args.modes}), {same_step[i]:.3f} "
+            f"(n = {args.check_modes}), {default[i]:.3f} (n = {args.check_modes}, default step)"
+        )
+    for (name, _), value in zip(references.items(), default[k:], strict=True):
+        value = f"{value:.3f}" if isinstance(value, float) else value
+        print(
+            f"  {name}: ε = {result.others[name]} (n = {args.modes}), {value} "
+            f"(n = {args.check_modes}, default step)"
+        )
 
 
 if __name__ == "__main__":

@@ -67,6 +67,8 @@ __all__ = [
     "TENSION_LAWS",
     "CableModel",
     "ModalIntegrals",
+    "gauss_next",
+    "gauss_step_of_coefficients",
     "initial_state",
     "modal_integrals",
     "shift_functions",
@@ -496,22 +498,14 @@ class CableModel:
 
     def _gauss(self, *, with_ends: bool) -> ca.Function:
         """``gauss_step(x, motion, h) -> x_next``: one step of the two-stage Gauss-Legendre
-        method (order 4, A-stable, with |R(iy)| = 1: the stiff boundary-layer modes of a
-        layered basis neither grow nor damp, and the step is set by the accuracy of the
-        low modes). ``motion`` holds (l, l̇, l̈) at the two Gauss points t + (½ ∓ √3/6) h as
-        its columns (3 x 2).
-
-        The stages of ẋ = [[0, I], [−K_j, −c_G,j A]] x are reduced to their velocities:
-        V_i + h Σ_j a_ij c_G,j A V_j + h² Σ_j Σ_l a_ij a_jl K_j V_l = v − h Σ_j a_ij K_j q,
-        a 2n x 2n dense solve; Q_i = q + h Σ_j a_ij V_j."""
+        method (:func:`gauss_next`) with this model's coefficients and matrices.
+        ``motion`` holds (l, l̇, l̈) at the two Gauss points t + (½ ∓ √3/6) h as its
+        columns (3 x 2)."""
         n = self.n
         x = ca.MX.sym("x", 2 * n)
         motion = ca.MX.sym("motion", 3, 2)
         ends = ca.MX.sym("ends", len(END_INPUTS), 2)
         h = ca.MX.sym("h")
-        q, v = x[:n], x[n:]
-        r = np.sqrt(3) / 6
-        a = ((0.25, 0.25 - r), (0.25 + r, 0.25))
         A = ca.DM(self.matrix("A"))
         c = [self.coefficients(motion[0, j], motion[1, j], motion[2, j]) for j in range(2)]
         K = [self.stiffness(cj) for cj in c]
@@ -521,39 +515,29 @@ class CableModel:
             if with_ends
             else None
         )
-        I = ca.DM.eye(n)
-        blocks, rhs = [], []
-        for i in range(2):
-            row = []
-            for m in range(2):
-                block = h * a[i][m] * G[m] + h**2 * sum(a[i][j] * a[j][m] * K[j] for j in range(2))
-                row.append(block + (I if i == m else 0))
-            blocks.append(ca.horzcat(*row))
-            rhs_i = v - h * sum(a[i][j] * ca.mtimes(K[j], q) for j in range(2))
-            if f is not None:
-                rhs_i = rhs_i + h * (a[i][0] * f[0] + a[i][1] * f[1])
-            rhs.append(rhs_i)
-        V = ca.solve(ca.vertcat(*blocks), ca.vertcat(*rhs), "qr", {})
-        Vs = [V[:n], V[n:]]
-        Qs = [q + h * (a[i][0] * Vs[0] + a[i][1] * Vs[1]) for i in range(2)]
-        q_next = q + h / 2 * (Vs[0] + Vs[1])
-        v_next = v - h / 2 * sum(ca.mtimes(K[i], Qs[i]) + ca.mtimes(G[i], Vs[i]) for i in range(2))
+        x_next = gauss_next(x, K, G, h, f)
         if f is not None:
-            v_next = v_next + h / 2 * (f[0] + f[1])
             return ca.Function(
                 "gauss_step_ends",
                 [x, motion, ends, h],
-                [ca.vertcat(q_next, v_next)],
+                [x_next],
                 ["x", "motion", "ends", "h"],
                 ["x_next"],
             )
-        return ca.Function(
-            "gauss_step",
-            [x, motion, h],
-            [ca.vertcat(q_next, v_next)],
-            ["x", "motion", "h"],
-            ["x_next"],
-        )
+        return ca.Function("gauss_step", [x, motion, h], [x_next], ["x", "motion", "h"], ["x_next"])
+
+    @functools.cached_property
+    def coefficient_matrices(self) -> np.ndarray:
+        """The matrices of :data:`COEFFICIENTS` side by side, n x 7n, in the table's order
+        (the ``matrices`` input of :func:`gauss_step_of_coefficients`)."""
+        return np.hstack([self.matrix(name) for _, name, _ in COEFFICIENTS])
+
+    def coefficients_on(self, motion: np.ndarray) -> np.ndarray:
+        """The seven coefficients (rows, in the order of :data:`COEFFICIENTS`) at each
+        column of ``motion`` (3 x m: l, l̇, l̈), as numbers."""
+        l, l_dot, l_ddot = (np.asarray(row, dtype=float) for row in motion)
+        values = self.coefficients(l, l_dot, l_ddot)
+        return np.vstack([np.broadcast_to(np.asarray(v, dtype=float), l.shape) for v in values])
 
     # -- states and outputs -------------------------------------------------------------
     def initial_state(
@@ -623,3 +607,68 @@ class CableModel:
         )
         omega2 = np.linalg.eigvalsh(0.5 * (K + K.T))  # at rest c_G = c_H = c_I = c_C = 0
         return np.sqrt(np.abs(omega2)) / (2 * np.pi)
+
+
+def gauss_next(x: Any, K: list, G: list, h: Any, f: list | None = None) -> Any:
+    """One step of the two-stage Gauss-Legendre method (order 4, A-stable, with
+    |R(iy)| = 1: the stiff boundary-layer modes of a layered basis neither grow nor damp,
+    and the step is set by the accuracy of the low modes) for ẋ = [[0, I], [−K_j, −G_j]] x
+    (+ [0, f_j]) at the two Gauss points j, as an expression (CasADi).
+
+    The stages are reduced to their velocities:
+    V_i + h Σ_j a_ij G_j V_j + h² Σ_j Σ_l a_ij a_jl K_j V_l = v − h Σ_j a_ij K_j q
+    (+ h Σ_j a_ij f_j), a 2n x 2n dense solve; Q_i = q + h Σ_j a_ij V_j."""
+    n = x.numel() // 2
+    q, v = x[:n], x[n:]
+    r = np.sqrt(3) / 6
+    a = ((0.25, 0.25 - r), (0.25 + r, 0.25))
+    I = ca.DM.eye(n)
+    blocks, rhs = [], []
+    for i in range(2):
+        row = []
+        for m in range(2):
+            block = h * a[i][m] * G[m] + h**2 * sum(a[i][j] * a[j][m] * K[j] for j in range(2))
+            row.append(block + (I if i == m else 0))
+        blocks.append(ca.horzcat(*row))
+        rhs_i = v - h * sum(a[i][j] * ca.mtimes(K[j], q) for j in range(2))
+        if f is not None:
+            rhs_i = rhs_i + h * (a[i][0] * f[0] + a[i][1] * f[1])
+        rhs.append(rhs_i)
+    V = ca.solve(ca.vertcat(*blocks), ca.vertcat(*rhs), "qr", {})
+    Vs = [V[:n], V[n:]]
+    Qs = [q + h * (a[i][0] * Vs[0] + a[i][1] * Vs[1]) for i in range(2)]
+    q_next = q + h / 2 * (Vs[0] + Vs[1])
+    v_next = v - h / 2 * sum(ca.mtimes(K[i], Qs[i]) + ca.mtimes(G[i], Vs[i]) for i in range(2))
+    if f is not None:
+        v_next = v_next + h / 2 * (f[0] + f[1])
+    return ca.vertcat(q_next, v_next)
+
+
+@functools.lru_cache(maxsize=32)
+def gauss_step_of_coefficients(n: int, with_force: bool = False) -> ca.Function:
+    """``gauss_step_c(x, c, [f,] matrices, h) -> x_next``: the Gauss step of
+    :attr:`CableModel.gauss_step` for any cable of n functions, its coefficients ``c``
+    (7 x 2, :data:`COEFFICIENTS` at the two Gauss points, :meth:`CableModel.coefficients_on`)
+    and ``matrices`` (n x 7n, :attr:`CableModel.coefficient_matrices`) inputs, with
+    ``with_force`` a force per unit ρ ``f`` (n x 2, the moving ends'). One compiled
+    function serves every cable, basis and case of that n: nothing is compiled per design."""
+    x = ca.MX.sym("x", 2 * n)
+    c = ca.MX.sym("c", len(COEFFICIENTS), 2)
+    f = ca.MX.sym("f", n, 2)
+    matrices = ca.MX.sym("matrices", n, n * len(COEFFICIENTS))
+    h = ca.MX.sym("h")
+    M = [matrices[:, k * n : (k + 1) * n] for k in range(len(COEFFICIENTS))]
+
+    def total(j: int, vector: str) -> Any:
+        terms = [c[k, j] * M[k] for k, (_, _, v) in enumerate(COEFFICIENTS) if v == vector]
+        return sum(terms[1:], terms[0])
+
+    K = [total(j, "q") for j in range(2)]
+    G = [total(j, "q_dot") for j in range(2)]
+    forces = [f[:, 0], f[:, 1]] if with_force else None
+    x_next = gauss_next(x, K, G, h, forces)
+    inputs, names = [x, c, f, matrices, h], ["x", "c", "f", "matrices", "h"]
+    if not with_force:
+        del inputs[2], names[2]
+    name = f"gauss_step_c{'f' if with_force else ''}_n{n}"
+    return ca.Function(name, inputs, [x_next], names, ["x_next"])

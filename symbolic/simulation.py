@@ -16,7 +16,13 @@ import casadi as ca
 import numpy as np
 
 from hoistcable.symbolic.bases import make_basis
-from hoistcable.symbolic.cable import END_INPUTS, CableModel, initial_state, shift_functions
+from hoistcable.symbolic.cable import (
+    END_INPUTS,
+    CableModel,
+    gauss_step_of_coefficients,
+    initial_state,
+    shift_functions,
+)
 from hoistcable.symbolic.checks import check_count, check_instance, check_positive, check_range
 from hoistcable.symbolic.compiled import compiled
 from hoistcable.symbolic.errors import HoistcableError, ParameterError
@@ -244,6 +250,38 @@ def gauss_step_s(model: CableModel, shortest_length_m: float) -> float:
     return 0.4 / (2 * np.pi * f8)
 
 
+# Gauss steps per call of the compiled trip: building a mapaccum costs about 25 µs a step
+# (as much as the step itself at n = 10), so the trip runs as calls of one mapaccum over a
+# chunk of whole output intervals, built once, the state carried from call to call.
+_CHUNK_STEPS = 2000
+
+
+def _trip(
+    step: ca.Function,
+    x0: np.ndarray,
+    per_step: list[np.ndarray],
+    constant: list[Any],
+    substeps: int,
+    intervals: int,
+) -> np.ndarray:
+    """The states at the end of every output interval (2n x intervals): ``step(x,
+    *per_step, *constant)`` applied ``substeps`` times per interval, each ``per_step``
+    input with two columns per step (its two Gauss points)."""
+    per_call = max(1, min(intervals, _CHUNK_STEPS // substeps))
+    x = x0
+    columns = []
+    chunks: dict[int, ca.Function] = {}
+    for first in range(0, intervals, per_call):
+        count = min(per_call, intervals - first)
+        if count not in chunks:
+            chunks[count] = step.mapaccum("gauss_trip", count * substeps)
+        lo, hi = 2 * first * substeps, 2 * (first + count) * substeps
+        out = np.asarray(chunks[count](x, *(u[:, lo:hi] for u in per_step), *constant))
+        columns.append(out[:, substeps - 1 :: substeps])
+        x = out[:, -1]
+    return np.hstack(columns)
+
+
 def _integrate_gauss(
     model: CableModel,
     motion: ca.Function,
@@ -270,17 +308,29 @@ def _integrate_gauss(
     stage_times = np.empty(2 * steps)
     stage_times[0::2], stage_times[1::2] = starts + (0.5 - r) * h, starts + (0.5 + r) * h
     stage_motion = np.vstack(_motion_on_grid(motion, stage_times))
-    if ends is None:
-        step = compiled(model.gauss_step, expand=False, derivatives=())
-        arguments = (x0, stage_motion, h)
-    else:
-        step = compiled(model.gauss_step_with_ends, expand=False, derivatives=())
-        arguments = (x0, stage_motion, _ends_on_grid(ends, stage_times), h)
-    trip = step.mapaccum("gauss_trip", steps)
+    # the coefficients (and the ends' force) at every Gauss point as numbers: the compiled
+    # step takes them and the model's matrices as inputs, one library for every model of n
+    per_step = [model.coefficients_on(stage_motion)]
+    if ends is not None:
+        m, e = ca.MX.sym("motion", 3), ca.MX.sym("ends", len(END_INPUTS))
+        force = ca.Function("end_force", [m, e], [model.end_force(m, e)])
+        end_stages = _ends_on_grid(ends, stage_times)
+        per_step.append(np.asarray(force.map(stage_times.size)(stage_motion, end_stages)))
+    compiled_step = compiled(
+        gauss_step_of_coefficients(model.n, ends is not None), expand=False, derivatives=()
+    )
+    # the matrices as a constant of the calling graph: an input of the mapaccum would be
+    # copied for every step (7 times slower at n = 10)
+    x, h_in = ca.MX.sym("x", 2 * model.n), ca.MX.sym("h")
+    inputs = [ca.MX.sym(f"u{k}", u.shape[0], 2) for k, u in enumerate(per_step)]
+    matrices = ca.DM(model.coefficient_matrices)
+    step = ca.Function(
+        "gauss_step_of_model", [x, *inputs, h_in], [compiled_step(x, *inputs, matrices, h_in)]
+    )
     started = time.perf_counter()
-    out = np.asarray(trip(*arguments))
+    trip = _trip(step, x0, per_step, [h], substeps, grid.size - 1)
+    states = np.hstack([x0[:, None], trip])
     wall = time.perf_counter() - started
-    states = np.hstack([x0[:, None], out[:, substeps - 1 :: substeps]])
     if not np.all(np.isfinite(states)):
         raise SimulationError(f"the {model.name} solution is not finite")
     return states, {"nsteps": steps, "step_s": h, "wall_time_s": wall}

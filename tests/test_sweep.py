@@ -139,6 +139,20 @@ def test_fan_out_keeps_order_and_errors_on_two_workers():
     assert outcomes[1].error == "ValueError: math domain error"
 
 
+def test_fan_out_in_this_process_gives_the_same_outcomes_and_progress():
+    import math
+
+    lines = []
+    outcomes = fan_out(math.sqrt, [4.0, -1.0, 9.0], workers=0, progress=lines.append)
+    assert [o.value for o in outcomes] == [2.0, None, 3.0]
+    assert outcomes[1].error == "ValueError: math domain error"
+    assert [line.split("]")[0] for line in lines] == [
+        "[1/3 done, 0 failed, 0 s elapsed, about 0 s left",
+        "[2/3 done, 1 failed, 0 s elapsed, about 0 s left",
+        "[3/3 done, 1 failed, 0 s elapsed, about 0 s left",
+    ]
+
+
 @pytest.mark.slow
 def test_sweep_on_two_workers_with_a_failing_point(tmp_path):
     data = {**SPEC, "profiles": [*SPEC["profiles"], INFEASIBLE]}
