@@ -9,7 +9,8 @@ not the end of the fan-out.
 
 The workers of a running scheduler need hoistcable installed (the same version) and
 should run one thread each (``dask worker ADDRESS --nthreads 1``; dask's nanny sets the
-BLAS and OpenMP threads to 1). The embedded cluster spawns fresh interpreters: a script
+BLAS and OpenMP threads to 1) without dask's profiler
+(``DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False``, see :data:`WORKER_CONFIG`). The embedded cluster spawns fresh interpreters: a script
 that calls :func:`fan_out` keeps its top level under ``if __name__ == "__main__":``.
 """
 
@@ -29,6 +30,7 @@ from hoistcable.symbolic.errors import ParameterError
 
 __all__ = [
     "ONE_THREAD",
+    "WORKER_CONFIG",
     "Outcome",
     "default_workers",
     "fan_out",
@@ -39,6 +41,11 @@ __all__ = [
 # the thread pools a worker process keeps at one thread: one call per core, no
 # oversubscription by BLAS or OpenMP inside it
 ONE_THREAD = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+# dask's statistical profiler samples the worker's threads every 10 ms; a call that holds
+# the GIL in CasADi for most of its time then hands it over at every sample, which on a
+# loaded machine doubled the time of a design's simulation (benchmarks/RESULTS.md)
+WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
 
 _ONE_CALL_AT_A_TIME = threading.Lock()
 
@@ -136,6 +143,7 @@ def _check_versions(client: Any, scheduler: str) -> None:
 
 @contextmanager
 def _client(workers: int | None, scheduler: str | None) -> Iterator[Any]:
+    import dask
     from distributed import Client, LocalCluster
 
     if scheduler is not None:
@@ -167,7 +175,7 @@ def _client(workers: int | None, scheduler: str | None) -> Iterator[Any]:
         raise ParameterError(
             "--workers", workers, "must be a whole number >= 0 (0: the calls in this process)"
         )
-    with _workers_ignore_ctrl_c():
+    with _workers_ignore_ctrl_c(), dask.config.set(WORKER_CONFIG):  # the nannies copy it
         cluster = LocalCluster(
             n_workers=workers,
             threads_per_worker=1,

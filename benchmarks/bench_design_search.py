@@ -20,6 +20,7 @@ import argparse
 import dataclasses
 import os
 import platform
+import sys
 import time
 
 import casadi as ca
@@ -98,6 +99,7 @@ def main() -> None:
             prototype=prototype,
             others=references,
             workers=workers,
+            progress=lambda line: print(line, file=sys.stderr, flush=True),
         )
         print(f"{name} search [s]  {time.perf_counter() - t0:.1f}", flush=True)
     result = runs["fan-out"]
