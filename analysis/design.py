@@ -244,9 +244,9 @@ def optimization_summary(
     :data:`SEARCH_MODES` of ``basis``), the best design with its ε, checks, pi groups and
     the one-at-a-time study of its mismatches, and the ε of the case's [model] and of the
     practical design on the same basis (Eq. 51 profile, n, prototype run) where they can
-    run. ``max_simulations`` bounds the time: about 0.4 s per design on two workers
-    (``benchmarks/RESULTS.md``); ``workers``, ``scheduler`` and ``progress`` go to the
-    fan-out."""
+    run. ``max_simulations`` bounds the time: for the paper's case about 15 s of screening
+    and start-up and 0.5-0.8 s per design on this 2-core machine (``benchmarks/RESULTS.md``);
+    ``workers``, ``scheduler`` and ``progress`` go to the fan-out."""
     lab = lab or paper_lab()
     modes = SEARCH_MODES if modes is None else modes
     reference: dict[str, Any] = {}
