@@ -170,3 +170,21 @@ def test_design_workers_with_scheduler_is_one_line(capsys):
     assert main(command) == 2
     err = capsys.readouterr().err
     assert err.startswith("hoistcable: error: --workers = 2:") and len(err.splitlines()) == 1
+
+
+@pytest.mark.slow
+def test_design_optimize_through_a_running_scheduler(tmp_path, capsys, running_scheduler):
+    # the search's calls on the workers of a running cluster give the ε of the same calls
+    # in this process, to the last bit (the same compiled code on the same inputs)
+    address, _ = running_scheduler
+    path = tmp_path / "lab.toml"
+    path.write_text(LAB_TABLE)
+    command = ["design", "--optimize", "--json", "--modes", "6", "--config", str(path)]
+    assert main([*command, "--scheduler", address]) == 0
+    remote = json.loads(capsys.readouterr().out)
+    assert main([*command, "--workers", "0"]) == 0
+    local = json.loads(capsys.readouterr().out)
+    assert remote["search"]["simulated"] == local["search"]["simulated"] == 2
+    for key in ("predicted_error_percent", "parameters"):
+        assert remote["optimized_design"][key] == local["optimized_design"][key]
+    assert remote["reference_error_percent"] == local["reference_error_percent"]

@@ -3,9 +3,7 @@ scheduler with two workers, resume after an interruption, a failing point among 
 
 import json
 import os
-import shutil
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -19,6 +17,7 @@ from hoistcable.analysis.sweep import RECORDS, run_point, run_sweep
 from hoistcable.analysis.sweep_spec import load_spec, spec_from_mapping
 from hoistcable.symbolic.config import case_from_mapping
 from hoistcable.symbolic.errors import ParameterError
+from tests.conftest import free_port
 
 SHORT_TOWER = {
     "prototype.elevator.initial_length_m": 101.0,
@@ -226,63 +225,15 @@ def test_folder_rules(tmp_path, capsys):
     assert (other / "notes.txt").read_text() == "mine"
 
 
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @pytest.mark.slow
-def test_sweep_through_a_running_scheduler(tmp_path, capsys):
-    dask = shutil.which("dask", path=os.path.dirname(sys.executable))
-    port = free_port()
-    address = f"tcp://127.0.0.1:{port}"
-    env = {**os.environ, "OMP_NUM_THREADS": "1"}
-    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL, "env": env}
-    processes = [
-        subprocess.Popen(
-            [dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
-            **quiet,
-        )
-    ]
-    try:
-        for _ in range(2):
-            processes.append(
-                subprocess.Popen(
-                    [
-                        dask,
-                        "worker",
-                        address,
-                        "--nthreads",
-                        "1",
-                        "--no-dashboard",
-                        "--host",
-                        "127.0.0.1",
-                    ],
-                    **quiet,
-                )
-            )
-        from distributed import Client
-
-        with Client(address, timeout="30s") as client:
-            client.wait_for_workers(2, timeout=60)
-            workers = set(client.scheduler_info()["workers"])
-        spec = write_spec(tmp_path / "s.toml", SPEC)
-        assert main(["sweep", str(spec), "-o", str(tmp_path / "out"), "--scheduler", address]) == 0
-        assert "4 ok, 0 failed of 4 points" in capsys.readouterr().out
-        rows = records(tmp_path / "out")
-        assert {r["status"] for r in rows} == {"ok"}
-        assert {r["worker"] for r in rows} <= workers  # computed by those workers
-    finally:
-        for process in reversed(processes):
-            process.send_signal(signal.SIGINT)
-        deadline = time.monotonic() + 30
-        for process in reversed(processes):
-            try:
-                process.wait(max(0.1, deadline - time.monotonic()))
-            except subprocess.TimeoutExpired:
-                process.kill()
-                process.wait()
+def test_sweep_through_a_running_scheduler(tmp_path, capsys, running_scheduler):
+    address, workers = running_scheduler
+    spec = write_spec(tmp_path / "s.toml", SPEC)
+    assert main(["sweep", str(spec), "-o", str(tmp_path / "out"), "--scheduler", address]) == 0
+    assert "4 ok, 0 failed of 4 points" in capsys.readouterr().out
+    rows = records(tmp_path / "out")
+    assert {r["status"] for r in rows} == {"ok"}
+    assert {r["worker"] for r in rows} <= workers  # computed by those workers
 
 
 @pytest.mark.slow
