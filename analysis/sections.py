@@ -133,13 +133,16 @@ def design_section(study: Study) -> Section:
                     study.case,
                     study.lab,
                     modes=s.design_modes,
+                    basis=s.basis,
                     max_simulations=s.design_simulations,
+                    workers=s.workers if s.workers >= 2 else 0,
+                    progress=study.progress,
                 )
             )
         return design
 
     design = study.result(
-        ("design", s.design_modes, s.design_simulations),
+        ("design", s.design_modes, s.basis, s.design_simulations),
         compute,
         f"design (Secs. 3-4), search of the lab over {s.design_simulations} designs",
     )

@@ -63,8 +63,8 @@ class StudySettings:
     optimal_modes: int = 12
     optimal_intervals: int = 40
     robust_modes: int = 10
-    design_simulations: int = 24  # feasible designs simulated by the search; 0: no search
-    design_modes: int = 12
+    design_simulations: int = 30  # feasible designs simulated by the search; 0: no search
+    design_modes: int | None = None  # the search's own default (layered n = 10)
     workers: int = 2  # processes for the optima (fan_out); below 2, all in this process
     full: bool = False
     extra_profiles: dict[str, PiecewiseProfile] = field(default_factory=dict)
