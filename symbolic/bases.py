@@ -40,7 +40,10 @@ from hoistcable.symbolic.trial_functions import (
 
 __all__ = [
     "BASES",
+    "CONVERGENCE_MODES",
+    "DEFAULT_MODES",
     "MAX_MODES",
+    "OPTIMAL_MODES",
     "Basis",
     "LayerWidths",
     "make_basis",
@@ -132,8 +135,9 @@ def _sine(n: int, widths: LayerWidths | None) -> Basis:
 
 
 def _raw(xi: np.ndarray, sines: int, cosines: int, deltas: np.ndarray, d: int) -> np.ndarray:
-    """The layered basis's raw functions: sin(iπξ) (i = 1..sines), cos(iπξ) (i = 0..
-    cosines−1), e^(−ξ/δ), e^(−(1−ξ)/δ); derivative d ≤ 2."""
+    """The layered basis's raw functions: e^(−ξ/δ), e^(−(1−ξ)/δ), then sin(iπξ) and
+    cos((i−1)πξ) interleaved (sin π, cos 0, sin 2π, cos π, ...) up to ``sines`` sines and
+    ``cosines`` cosines; derivative d ≤ 2. The order is the order of preference."""
     xi = np.asarray(xi, dtype=float)[:, None]
     ks = np.arange(1, sines + 1) * np.pi
     kc = np.arange(0, cosines) * np.pi
@@ -142,42 +146,58 @@ def _raw(xi: np.ndarray, sines: int, cosines: int, deltas: np.ndarray, d: int) -
     e0, e1 = np.exp(-xi / deltas), np.exp(-(1 - xi) / deltas)
     l0 = [e0, -e0 / deltas, e0 / deltas**2][d]
     l1 = [e1, e1 / deltas, e1 / deltas**2][d]
-    return np.hstack([s, c, l0, l1])
+    trig = np.empty((xi.shape[0], sines + cosines))
+    both = min(sines, cosines)
+    trig[:, 0 : 2 * both : 2], trig[:, 1 : 2 * both : 2] = s[:, :both], c[:, :both]
+    trig[:, 2 * both :] = s[:, both:] if sines > both else c[:, both:]
+    return np.hstack([l0, l1, trig])
+
+
+# Directions of the raw span whose singular value (unit-norm raw functions) is below this
+# fraction of the largest are dropped: near-dependent combinations would amplify round-off
+# by its inverse.
+INDEPENDENCE = 1e-7
 
 
 def _orthonormal_clamped(
-    raw: Callable[[np.ndarray, int], np.ndarray], nodes: np.ndarray, weights: np.ndarray
+    raw: Callable[[np.ndarray, int], np.ndarray],
+    nodes: np.ndarray,
+    weights: np.ndarray,
 ) -> np.ndarray:
     """Coefficients T (raw -> basis): the raw span restricted to ψ = ψ' = 0 at both ends,
-    L2-orthonormal, rotated so that F is diagonal (ascending)."""
+    L2-orthonormal, rotated so
+    that F is diagonal (ascending). The weighted samples of the unit-norm raw functions are
+    decomposed directly (SVD), not their Gram matrix, whose eigenvectors lose accuracy as
+    the square of the condition number: the basis is orthonormal to round-off. Directions
+    below :data:`INDEPENDENCE` are never kept."""
+    root = np.sqrt(weights)[:, None]
+    samples = root * raw(nodes, 0)
+    scale = 1.0 / np.linalg.norm(samples, axis=0)
     ends = np.array([0.0, 1.0])
-    constraints = np.vstack([raw(ends, 0), raw(ends, 1)])
+    constraints = np.vstack([raw(ends, 0), raw(ends, 1)]) * scale
     _, s, vt = np.linalg.svd(constraints)
     rank = int(np.sum(s > 1e-12 * s[0]))
-    Z = vt[rank:].T
-    P0, P2 = raw(nodes, 0) @ Z, raw(nodes, 2) @ Z
-    gram = P0.T @ (weights[:, None] * P0)
-    ev, V = np.linalg.eigh(gram)
-    keep = ev > 1e-13 * ev.max()
-    T = Z @ (V[:, keep] / np.sqrt(ev[keep]))
+    Z = scale[:, None] * vt[rank:].T
+    _, s, vt = np.linalg.svd(samples @ Z, full_matrices=False)
+    keep = int(np.sum(s > INDEPENDENCE * s[0]))
+    T = Z @ (vt[:keep].T / s[:keep])
+    _, s, vt = np.linalg.svd(samples @ T, full_matrices=False)  # again, for the round-off
+    T = T @ (vt.T / s)
     P2 = raw(nodes, 2) @ T
     F = P2.T @ (weights[:, None] * P2)
     _, U = np.linalg.eigh(0.5 * (F + F.T))
     return T @ U
 
 
-def _layered_parts(n: int, widths: LayerWidths) -> tuple[int, int, np.ndarray]:
-    """Sines, cosines and widths of an n-function layered basis: 2 widths, one more
-    every 9 functions above 8, at most 5; the rest shared by sines and cosines (the 4 end conditions remove 4)."""
+def _layered_parts(n: int, widths: LayerWidths) -> tuple[int, np.ndarray]:
+    """Trigonometric functions to start from and the widths of an n-function layered
+    basis: 2 widths, one more every 9 functions above 8, at most 5; n + 4 raw functions
+    in all (the 4 end conditions remove 4)."""
     count = int(np.clip(2 + (n - 8) // 9, 2, 5))
-    trig = n + 4 - 2 * count
-    return (trig + 1) // 2, trig // 2, widths.widths(count)
+    return n + 4 - 2 * count, widths.widths(count)
 
 
-def _from_raw(name: str, n: int, raw, narrowest: float, finest: int, description: str) -> Basis:
-    nodes, weights = graded_quadrature(narrowest, finest)
-    T = _orthonormal_clamped(raw, nodes, weights)[:, :n]
-
+def _basis_from(name: str, raw, T: np.ndarray, nodes, weights, description: str) -> Basis:
     def evaluate(xi: np.ndarray, d: int = 0) -> np.ndarray:
         return raw(xi, d) @ T
 
@@ -186,28 +206,37 @@ def _from_raw(name: str, n: int, raw, narrowest: float, finest: int, description
     return Basis(name, T.shape[1], evaluate, bending, nodes, weights, True, description, True)
 
 
+def _from_raw(name: str, n: int, raw, narrowest: float, finest: int, description: str) -> Basis:
+    nodes, weights = graded_quadrature(narrowest, finest)
+    T = _orthonormal_clamped(raw, nodes, weights)[:, :n]
+    return _basis_from(name, raw, T, nodes, weights, description)
+
+
 def _layered(n: int, widths: LayerWidths | None) -> Basis:
+    """Raw functions in a fixed order (layers, then sines and cosines by frequency); when
+    some are near-dependent (dropped), trigonometric ones are added one at a time until the
+    span has n directions. Adding one function adds at most one direction, so no direction
+    is ever cut off, and the span at n + 1 contains the span at n for the same widths: the
+    frequencies converge monotonically in n (Rayleigh-Ritz) between changes of the width
+    count."""
     if widths is None:
         raise ParameterError("basis", "layered", "needs the trip's range of layer widths")
     if n < 6:
         raise ParameterError("modes", n, "must be >= 6 for the layered basis")
-    sines, cosines, deltas = _layered_parts(n, widths)
-    for extra in range(0, n, 2):  # near-dependent raw functions are dropped: add trig ones
-        s, c = sines + (extra + 1) // 2, cosines + extra // 2
+    start, deltas = _layered_parts(n, widths)
+    for trig in range(start, start + n + 1):
+        sines, cosines = (trig + 1) // 2, trig // 2
 
-        def raw(xi: np.ndarray, d: int = 0, s=s, c=c) -> np.ndarray:
+        def raw(xi: np.ndarray, d: int = 0, s=sines, c=cosines) -> np.ndarray:
             return _raw(xi, s, c, deltas, d)
 
-        basis = _from_raw(
-            "layered",
-            n,
-            raw,
-            float(deltas.min()),
-            max(s, c),
-            f"{s} sines, {c} cosines, layers of widths " + ", ".join(f"{d:.2g}" for d in deltas),
+        description = f"{sines} sines, {cosines} cosines, layers of widths " + ", ".join(
+            f"{d:.2g}" for d in deltas
         )
-        if basis.n == n:
-            return basis
+        nodes, weights = graded_quadrature(float(deltas.min()), max(sines, 8))
+        T = _orthonormal_clamped(raw, nodes, weights)
+        if T.shape[1] == n:
+            return _basis_from("layered", raw, T, nodes, weights, description)
     raise ParameterError("modes", n, "gives too few independent layered functions")
 
 
@@ -246,6 +275,23 @@ BASES: dict[str, Callable[[int, LayerWidths | None], Basis]] = {
     "sine": _sine,
     "layered": _layered,
     "legendre": _legendre,
+}
+
+
+# The number of functions a command uses when none is given, by basis. Simulations: the
+# smallest n at which the paper's prototype trip is within 1 % in displacement and 0.1 % in
+# energy of the converged solution (layered 22: 0.6 %, 0.03 %; the band needs 18), for
+# clamped the paper's 30 (which converges the energy only), for legendre the band's 40.
+# The optimal profile's NLP needs E(T) only: layered 18 (the planned gain is the same as at
+# 12 to 0.01 points). Convergence studies: a sequence up to about twice the default.
+# benchmarks/RESULTS.md has the measurements.
+DEFAULT_MODES = {"clamped": 30, "layered": 22, "legendre": 40, "sine": 30}
+OPTIMAL_MODES = {"clamped": 30, "layered": 18, "legendre": 40, "sine": 30}
+CONVERGENCE_MODES = {
+    "clamped": (10, 20, 30, 40, 60, 100, 150),
+    "layered": (12, 18, 22, 26, 34, 44),
+    "legendre": (20, 40, 60, 90, 120),
+    "sine": (10, 20, 30, 40, 60, 100, 150),
 }
 
 

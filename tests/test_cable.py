@@ -102,6 +102,33 @@ def test_layered_basis_gives_the_clamped_beam_frequencies(target):
         assert np.max(np.abs(got / exact - 1)) < 1e-6
 
 
+def test_layered_basis_stays_orthonormal_and_converges_monotonically():
+    # The model takes the mass matrix as the identity, so the basis must be orthonormal
+    # (measured below 1e-9 from n = 12 to 52 on both targets; 1e-8 allows 10x; the Gram
+    # eigenvector orthonormalisation left up to 7e-4). With the orthonormality, the five
+    # frequencies' largest error over l0 and l_end cannot grow with n within a width count
+    # (nested spans, Rayleigh-Ritz; the rule has 4 widths at n = 26-34): measured 6.7e-8,
+    # 6.5e-8, 6.1e-8 on the prototype; 1.1 allows the round-off at that level.
+    system = CASE.prototype
+    e = system.elevator
+    worst = []
+    for n in (26, 30, 34):
+        model = CableModel(system, n, "layered")
+        b = model.basis
+        psi = b.evaluate(b.nodes, 0)
+        gram = psi.T @ (b.weights[:, None] * psi)
+        assert np.max(np.abs(gram - np.eye(n))) < 1e-8
+        errors = []
+        for length in (e.initial_length_m, e.final_length_m):
+            got = model.frozen_frequencies_Hz(length, tension_N=e.nominal_tension_N)[:5]
+            exact = fixed_beam_frequencies(
+                e.nominal_tension_N, e.linear_density_kg_m, e.bending_stiffness_N_m2, length, 5
+            )
+            errors.append(np.max(np.abs(got / exact - 1)))
+        worst.append(max(errors))
+    assert worst[2] <= 1.1 * worst[1] <= 1.21 * worst[0] and worst[2] < 1e-7
+
+
 def test_clamped_basis_converges_slowly_for_the_string_like_prototype():
     # the reason for the layered basis: 30 clamped modes are still 0.8 % high at l_end
     e = CASE.prototype.elevator

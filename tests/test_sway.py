@@ -67,20 +67,24 @@ def _relative_error(y: np.ndarray, exact: np.ndarray) -> float:
 
 @pytest.mark.parametrize("kl", [1.3, 4.0, 7.5])
 def test_string_with_swaying_ends_matches_the_closed_form(kl):
-    # layered n = 22 (the sway default) with EI = 0: measured 1.2e-4 to 1.1e-3 (the clamped
-    # basis must bend the string's end slopes into layers 1e-3 wide); tolerance 2e-3
+    # layered n = 22 (the sway default) with EI = 0: measured 4e-5 to 2.5e-4 (the clamped
+    # basis must bend the string's end slopes into layers 1e-3 wide); tolerance 5e-4,
+    # twice the largest
     rope = _string(22)
-    assert _relative_error(_response(rope, kl, 0.0), _closed_form(rope.xi, kl)) < 2e-3
+    assert _relative_error(_response(rope, kl, 0.0), _closed_form(rope.xi, kl)) < 5e-4
 
 
 def test_string_response_converges_in_the_number_of_modes():
-    # n = 40 measured 1.4e-4 at kl = 4 against 1.1e-3 at n = 22: at least 4x smaller
+    # measured at kl = 4: 4.4e-4 (n = 8), 2.2e-4 (22), 1.4e-4 (40); the clamped basis bends
+    # the string's end slopes into layers 1e-3 wide, which sets this slow rate: each larger
+    # n smaller, n = 40 at least 2.5x below n = 8 and below 3e-4
     kl = 4.0
     errors = [
         _relative_error(_response(_string(n), kl, 0.0), _closed_form(_string(n).xi, kl))
-        for n in (22, 40)
+        for n in (8, 22, 40)
     ]
-    assert errors[1] < errors[0] / 4 and errors[1] < 3e-4
+    assert errors[0] > errors[1] > errors[2]
+    assert errors[2] < errors[0] / 2.5 and errors[2] < 3e-4
 
 
 def test_modal_series_sums_to_the_closed_form():
