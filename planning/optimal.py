@@ -121,11 +121,12 @@ class OptimalResult:
         return out
 
 
-# The NLP needs the energy at arrival, not the particle's phase: at 8 times the default
-# Gauss step (0.031 s on the prototype) E(T) of the paper's trip is within 2e-4 of its value
-# at 4 times, the planned optimum is the same to four digits, and the solve is 4x faster
-# (benchmarks/RESULTS.md); verify_optimal re-simulates at the default step.
-NLP_GAUSS_STEP_FACTOR = 8.0
+# The NLP needs the energy at arrival, not the particle's phase: at 20 times the default
+# Gauss step (0.078 s on the prototype) the planned gain of the paper's trip holds within 1.6
+# points when re-simulated at twice the modes (1.5 at 8 times; 32 times: 2.7 points, over
+# the 2 allowed), with 2.4x fewer steps (benchmarks/RESULTS.md); verify_optimal
+# re-simulates at the default step.
+NLP_GAUSS_STEP_FACTOR = 20.0
 
 
 def _substeps(model: CableModel, h_max: float) -> int:
@@ -174,6 +175,8 @@ def _interval_function(model: CableModel, substeps: int, order: int = 3) -> ca.F
     )
     name = f"interval_{model.system.name}_{model.basis.name}_n{n}_m{substeps}_o{order}"
     interval = ca.Function(name, [Xm, um, hm], [out[:, -1]], ["x", "u", "h"], ["x_next"])
+    if model.basis.stiff:  # the Gauss step's LAPACK solve runs in CasADi's VM, no C code
+        return interval
     return compiled(interval, expand=False, derivatives=("reverse",))
 
 

@@ -73,6 +73,7 @@ __all__ = [
 ]
 
 MOTION_INPUTS = ("l", "l_dot", "l_ddot")
+GAUSS_LINEAR_SOLVER = "lapacklu"  # CasADi's linear solver of the Gauss step (see _gauss)
 END_INPUTS = ("u_top", "u_top_dot", "u_top_ddot", "u_car", "u_car_dot", "u_car_ddot")
 
 
@@ -503,7 +504,9 @@ class CableModel:
 
         The stages of ẋ = [[0, I], [−K_j, −c_G,j A]] x are reduced to their velocities:
         V_i + h Σ_j a_ij c_G,j A V_j + h² Σ_j Σ_l a_ij a_jl K_j V_l = v − h Σ_j a_ij K_j q,
-        a 2n x 2n dense solve; Q_i = q + h Σ_j a_ij V_j."""
+        a 2n x 2n dense solve; Q_i = q + h Σ_j a_ij V_j. The solve is LAPACK's LU with
+        partial pivoting in CasADi's virtual machine, which cannot be generated as C: 1.3-1.4x
+        faster than CasADi's own QR compiled (``benchmarks/bench_optimal_layered.py``)."""
         n = self.n
         x = ca.MX.sym("x", 2 * n)
         motion = ca.MX.sym("motion", 3, 2)
@@ -533,7 +536,7 @@ class CableModel:
             if f is not None:
                 rhs_i = rhs_i + h * (a[i][0] * f[0] + a[i][1] * f[1])
             rhs.append(rhs_i)
-        V = ca.solve(ca.vertcat(*blocks), ca.vertcat(*rhs), "qr", {})
+        V = ca.solve(ca.vertcat(*blocks), ca.vertcat(*rhs), GAUSS_LINEAR_SOLVER, {})
         Vs = [V[:n], V[n:]]
         Qs = [q + h * (a[i][0] * Vs[0] + a[i][1] * Vs[1]) for i in range(2)]
         q_next = q + h / 2 * (Vs[0] + Vs[1])

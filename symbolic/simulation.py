@@ -270,11 +270,11 @@ def _integrate_gauss(
     stage_times = np.empty(2 * steps)
     stage_times[0::2], stage_times[1::2] = starts + (0.5 - r) * h, starts + (0.5 + r) * h
     stage_motion = np.vstack(_motion_on_grid(motion, stage_times))
-    if ends is None:
-        step = compiled(model.gauss_step, expand=False, derivatives=())
+    if ends is None:  # CasADi's VM: the step's LAPACK solve has no C code
+        step = model.gauss_step
         arguments = (x0, stage_motion, h)
     else:
-        step = compiled(model.gauss_step_with_ends, expand=False, derivatives=())
+        step = model.gauss_step_with_ends
         arguments = (x0, stage_motion, _ends_on_grid(ends, stage_times), h)
     trip = step.mapaccum("gauss_trip", steps)
     started = time.perf_counter()
