@@ -35,6 +35,7 @@ __all__ = [
     "modes",
     "modes_list",
     "number",
+    "resolve_modes",
     "sigterm_raises",
 ]
 
@@ -104,6 +105,20 @@ def modes_list(option: str = "--modes") -> Callable[[str], list[int]]:
     allowed = f"must be whole numbers in [1, {MAX_MODES}] separated by commas ({MODES_REASON})"
     parse = _comma_list(option, modes(option), allowed)
     return lambda text: sorted(set(parse(text)))
+
+
+def resolve_modes(args: argparse.Namespace) -> None:
+    """Fill ``--modes`` left out by the user with the default of the command's ``--basis`` (:data:`symbolic.bases.DEFAULT_MODES`; for
+    ``optimize`` :data:`~symbolic.bases.OPTIMAL_MODES`; for ``convergence`` the list
+    :data:`~symbolic.bases.CONVERGENCE_MODES`)."""
+    from hoistcable.symbolic.bases import CONVERGENCE_MODES, DEFAULT_MODES, OPTIMAL_MODES
+
+    basis = getattr(args, "basis", None)
+    if getattr(args, "modes", 0) is not None or basis not in DEFAULT_MODES:
+        return
+    table = {"convergence": CONVERGENCE_MODES, "optimize": OPTIMAL_MODES}
+    value = table.get(args.command, DEFAULT_MODES)[basis]
+    args.modes = list(value) if isinstance(value, tuple) else value
 
 
 def number(

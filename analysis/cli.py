@@ -563,10 +563,10 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument(
             "--basis",
             choices=sorted(BASES),
-            default="clamped",
-            help="trial functions: clamped (Appendix B, default: the paper's), layered "
-            "(converges for a string-like cable; stiff, integrated by the Gauss method), "
-            "sine (strings only)",
+            default="layered",
+            help="trial functions: layered (default: converges for a string-like cable; "
+            "stiff, integrated by the Gauss method), clamped (Appendix B, the paper's), "
+            "legendre, sine (strings only); --modes defaults to 22, 30, 40, 30 for them",
         )
 
     def profile_options(p: argparse.ArgumentParser, *, default_target: str) -> None:
@@ -624,9 +624,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--modes",
         type=types.modes(),
-        default=30,
+        default=None,
         metavar="N",
-        help="number of trial functions (default 30)",
+        help="number of trial functions (default: by --basis)",
     )
     basis_option(p)
     p.add_argument(
@@ -679,9 +679,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--basis",
         choices=sorted(BASES),
-        default=None,
-        help="also the Galerkin model's frequencies in this basis (26 functions) and their "
-        "error against the fixed beam",
+        default="layered",
+        help="the Galerkin model's frequencies in this basis (26 functions) and their "
+        "error against the fixed beam (default layered)",
     )
     p.add_argument("--json", action="store_true", help="print JSON")
 
@@ -690,7 +690,7 @@ def _parser() -> argparse.ArgumentParser:
         "the model's prediction against the prototype (Fig. 6, ε of Eq. 64)",
         _cmd_compare,
     )
-    p.add_argument("--modes", type=types.modes(), default=30, metavar="N")
+    p.add_argument("--modes", type=types.modes(), default=None, metavar="N")
     basis_option(p)
     p.add_argument(
         "--intervals", type=types.count("--intervals", 1, types.MAX_INTERVALS), default=1000
@@ -707,8 +707,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--modes",
         type=types.modes_list(),
-        default="10,20,30,40,60,100,150",
-        help="comma-separated n (default 10,...,150)",
+        default=None,
+        help="comma-separated n (default by --basis: layered 12,...,44; clamped 10,...,150)",
     )
     p.add_argument(
         "--intervals", type=types.count("--intervals", 1, types.MAX_INTERVALS), default=1000
@@ -718,7 +718,7 @@ def _parser() -> argparse.ArgumentParser:
 
     p = command("export", "C code, Jacobians and .casadi files of the cable model", _cmd_export)
     p.add_argument("--target", choices=TARGETS, default="prototype")
-    p.add_argument("--modes", type=types.modes(), default=30, metavar="N")
+    p.add_argument("--modes", type=types.modes(), default=None, metavar="N")
     basis_option(p)
     p.add_argument("-o", "--output", required=True, metavar="DIR")
     p.add_argument("--force", action="store_true", help="replace an existing folder")
@@ -778,9 +778,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--modes",
         type=types.modes(),
-        default=30,
+        default=None,
         metavar="N",
-        help="cable modes in the NLP (default 30)",
+        help="cable modes in the NLP (default by --basis: layered 18, clamped 30)",
     )
     basis_option(p)
     p.add_argument(
@@ -793,8 +793,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--check-modes",
         type=types.modes("--check-modes"),
-        default=60,
-        help="modes of the CVODES re-simulation (default 60)",
+        default=None,
+        help="modes of the re-simulation (default twice --modes)",
     )
     p.add_argument(
         "--continuous-jerk",
@@ -982,6 +982,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     with types.sigterm_raises():
         try:
             args = _parser().parse_args(argv)
+            types.resolve_modes(args)
             types.check_outputs(args)
             types.check_planned_trip(args)
             status = args.run(args)

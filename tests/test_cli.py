@@ -91,6 +91,8 @@ def test_simulate_csv_and_json(capsys, tmp_path):
                 "simulate",
                 "--target",
                 "model",
+                "--basis",
+                "clamped",
                 "--modes",
                 "6",
                 "--intervals",
@@ -126,7 +128,13 @@ def test_frequencies_json(capsys):
 def test_compare_json_has_the_energy_error(capsys, tmp_path):
     plot = tmp_path / "fig6.png"
     assert (
-        main(["compare", "--modes", "6", "--intervals", "100", "--json", "--plot", str(plot)]) == 0
+        main(
+            [
+                *("compare", "--basis", "clamped", "--modes", "6", "--intervals", "100"),
+                *("--json", "--plot", str(plot)),
+            ]
+        )
+        == 0
     )
     data = json.loads(capsys.readouterr().out)
     assert 5 < data["energy_error_percent"] < 20
@@ -134,9 +142,19 @@ def test_compare_json_has_the_energy_error(capsys, tmp_path):
 
 
 def test_convergence_small(capsys):
-    assert main(["convergence", "--modes", "4,8", "--intervals", "50", "--json"]) == 0
+    args = ["convergence", "--basis", "clamped", "--modes", "4,8", "--intervals", "50"]
+    assert main([*args, "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["reference_modes"] == 8 and len(data["rows"]) == 2
+
+
+def test_simulate_defaults_to_the_converged_basis(capsys):
+    # outside the paper's reproduction the layered basis is the default, with the n at
+    # which the paper's trip converges to 1 % in displacement (symbolic.bases.DEFAULT_MODES)
+    assert main(["simulate", "--intervals", "20", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["basis"] == "layered" and data["modes"] == 22
+    assert data["energy_end_J"] > 0
 
 
 def test_bad_modes_is_one_line(capsys):
@@ -157,7 +175,8 @@ def test_simulate_backends_agree(capsys):
     # agree to about the tolerance (1e-8 allows 100x).
     energies = {}
     for backend in ("native", "mx"):
-        args = ["simulate", "--target", "model", "--modes", "5", "--intervals", "20"]
+        args = ["simulate", "--target", "model", "--basis", "clamped", "--modes", "5"]
+        args += ["--intervals", "20"]
         assert main([*args, "--rtol", "1e-10", "--backend", backend, "--json"]) == 0
         data = json.loads(capsys.readouterr().out)
         assert data["backend"] == backend
@@ -171,6 +190,8 @@ def test_optimize_json_and_profile_file(capsys, tmp_path):
         main(
             [
                 "optimize",
+                "--basis",
+                "clamped",
                 "--modes",
                 "4",
                 "--intervals",
@@ -194,7 +215,8 @@ def test_optimize_json_and_profile_file(capsys, tmp_path):
 
 
 def test_optimize_failure_is_one_line(capsys):
-    assert main(["optimize", "--modes", "4", "--intervals", "20", "--json"]) == 2
+    args = ["optimize", "--basis", "clamped", "--modes", "4", "--intervals", "20", "--json"]
+    assert main(args) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "IPOPT did not solve" in err[0]
 

@@ -94,7 +94,8 @@ def test_bad_comfort_bounds():
 def test_cli_comfort_on_by_default_and_off_for_research(capsys):
     from hoistcable.analysis.cli import main
 
-    args = ["optimize", "--modes", "4", "--intervals", "40", "--check-modes", "8", "--json"]
+    args = ["optimize", "--basis", "clamped", "--modes", "4", "--intervals", "40"]
+    args += ["--check-modes", "8", "--json"]
     assert main([*args, "--no-comfort"]) == 0
     assert json.loads(capsys.readouterr().out)["info"]["comfort"] is None
     assert main([*args, "--cruise-peak-to-peak", "0.2"]) == 0

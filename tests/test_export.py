@@ -107,8 +107,8 @@ def test_generated_c_compiles_and_matches(case, target, tmp_path):
 
 def test_export_cli_refuses_to_overwrite(tmp_path, capsys):
     out = tmp_path / "exp"
-    assert main(["export", "--modes", "4", "-o", str(out)]) == 0
+    assert main(["export", "--basis", "clamped", "--modes", "4", "-o", str(out)]) == 0
     assert (out / "README.txt").exists()
-    assert main(["export", "--modes", "4", "-o", str(out)]) == 2
+    assert main(["export", "--basis", "clamped", "--modes", "4", "-o", str(out)]) == 2
     assert "--force" in capsys.readouterr().err
-    assert main(["export", "--modes", "4", "-o", str(out), "--force"]) == 0
+    assert main(["export", "--basis", "clamped", "--modes", "4", "-o", str(out), "--force"]) == 0

@@ -61,7 +61,8 @@ def test_cli_structured(capsys):
 
     from hoistcable.analysis.cli import main
 
-    args = ["optimize", "--structured", "--modes", "4", "--check-modes", "8", "--json"]
+    args = ["optimize", "--structured", "--basis", "clamped", "--modes", "4"]
+    args += ["--check-modes", "8", "--json"]
     assert main([*args, "--max-jerk", "1.5"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert set(data["info"]["design"]) == {
