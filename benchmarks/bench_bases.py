@@ -3,7 +3,8 @@
 For each basis and n: the largest relative error of the first five frequencies against the
 clamped tensioned beam of Appendix A (Eq. A.2, uniform T = T0, no gravity) at l_end, at the
 geometric mean length and at l0; the highest frequency of the model (which sets an explicit
-integrator's step); and, with --simulate, the wall time and step count of the paper's trip.
+integrator's step); how far the basis is from orthonormal (max |∫ψ_k ψ_i − δ_ki| by its
+quadrature; the model assumes the identity mass matrix); and, with --simulate, the wall time and step count of the paper's trip.
 
     .venv/bin/python benchmarks/bench_bases.py [--simulate]
 """
@@ -25,7 +26,7 @@ from hoistcable.symbolic.simulation import simulate
 
 SIZES = {
     "clamped": (10, 20, 30, 60, 100),
-    "layered": (12, 18, 26, 34, 44),
+    "layered": (12, 18, 22, 26, 30, 34, 38, 44, 52),
     "legendre": (20, 40, 60, 90, 120),
 }
 
@@ -38,7 +39,7 @@ def main() -> None:
     print(f"machine: {platform.machine()}, Python {platform.python_version()}")
     print(
         f"{'target':10} {'basis':8} {'n':>4} {'err l_end':>10} {'err mid':>10} {'err l0':>10}"
-        f" {'ω_max l_end':>12}" + ("  sim [s]  steps" if args.simulate else "")
+        f" {'ω_max l_end':>12} {'orthonormal':>11}" + ("  sim [s]  steps" if args.simulate else "")
     )
     for target in ("prototype", "model"):
         system = case.target(target)
@@ -62,7 +63,10 @@ def main() -> None:
                     errors.append(np.max(np.abs(got[:5] / exact - 1)))
                 top = 2 * np.pi * model.frozen_frequencies_Hz(e.final_length_m)[-1]
                 line = f"{target:10} {basis:8} {n:4d} " + " ".join(f"{x:10.1e}" for x in errors)
-                line += f" {top:12.3g}"
+                b = model.basis
+                psi = b.evaluate(b.nodes, 0)
+                gram = psi.T @ (b.weights[:, None] * psi)
+                line += f" {top:12.3g} {np.max(np.abs(gram - np.eye(n))):11.1e}"
                 if args.simulate and n <= 30:
                     simulate(model, motion, profile.end_time_s, intervals=10)  # build
                     started = time.perf_counter()

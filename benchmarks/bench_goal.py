@@ -3,6 +3,7 @@ against SciPy's solve_ivp with the paper's clamped basis at the n where the clam
 first reaches 1 % in displacement (n = 200 when it never does).
 
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/bench_goal.py [--targets prototype,model]
+        [--scipy DOP853|none]
 
 Accuracy against the reference of ``bench_convergence.py`` (layered n = 44, an eighth of the
 default Gauss step): max |Δy| / max |y| of the observed particle and max |ΔE| / max E.
@@ -36,7 +37,7 @@ CLAMPED = {"prototype": 200, "model": 100}  # bench_convergence.py: first n with
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--targets", default="prototype,model")
-    parser.add_argument("--scipy", default="DOP853")
+    parser.add_argument("--scipy", default="DOP853", help="SciPy's method, or none to skip it")
     args = parser.parse_args()
     case = paper_case()
     print(f"machine: {platform.machine()}, Python {platform.python_version()}")
@@ -59,15 +60,17 @@ def main() -> None:
 
         model = CableModel(system, OURS[target], "layered")
         simulate(model, motion, end, intervals=10)  # the one-time build
-        started = time.perf_counter()
+        started, cpu = time.perf_counter(), time.process_time()
         ours = simulate(model, motion, end)
-        ours_s = time.perf_counter() - started
+        ours_s, cpu = time.perf_counter() - started, time.process_time() - cpu
         dy, dE = errors(ours.particle_displacement_m, ours.energy_J)
         print(
-            f"{target:10} layered n = {OURS[target]}, Gauss: {ours_s:8.2f} s, "
+            f"{target:10} layered n = {OURS[target]}, Gauss: {ours_s:8.2f} s ({cpu:.2f} s CPU), "
             f"displacement {dy:.2e}, energy {dE:.2e}",
             flush=True,
         )
+        if args.scipy == "none":
+            continue
 
         n = CLAMPED[target]
         clamped = CableModel(system, n)

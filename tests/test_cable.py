@@ -107,8 +107,8 @@ def test_layered_basis_stays_orthonormal_and_converges_monotonically():
     # (measured below 1e-9 from n = 12 to 52 on both targets; 1e-8 allows 10x; the Gram
     # eigenvector orthonormalisation left up to 7e-4). With the orthonormality, the five
     # frequencies' largest error over l0 and l_end cannot grow with n within a width count
-    # (nested spans, Rayleigh-Ritz; the rule has 4 widths at n = 26-34): measured 6.7e-8,
-    # 6.5e-8, 6.1e-8 on the prototype; 1.1 allows the round-off at that level.
+    # (nested spans, Rayleigh-Ritz; the rule has 4 widths at n = 26-34): measured 6.2e-8,
+    # 6.2e-8, 6.0e-8 on the prototype; 1.1 allows the round-off at that level.
     system = CASE.prototype
     e = system.elevator
     worst = []
