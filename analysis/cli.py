@@ -15,7 +15,8 @@ from hoistcable.planning.catalog import KINDS, TARGETS
 from hoistcable.planning.optimal import OBJECTIVES
 from hoistcable.planning.scaled import MODEL_VARIANTS
 from hoistcable.symbolic import strict_json as json  # every --json is strict: no NaN, no Infinity
-from hoistcable.symbolic.bases import BASES
+from hoistcable.symbolic.bases import BASES, CONVERGENCE_MODES, OPTIMAL_MODES
+from hoistcable.symbolic.bases import DEFAULT_MODES as BASIS_MODES
 from hoistcable.symbolic.config import load_case
 from hoistcable.symbolic.errors import HoistcableError, ParameterError
 from hoistcable.symbolic.files import check_writable, write_text_atomic
@@ -566,7 +567,9 @@ def _parser() -> argparse.ArgumentParser:
             default="layered",
             help="trial functions: layered (default: converges for a string-like cable; "
             "stiff, integrated by the Gauss method), clamped (Appendix B, the paper's), "
-            "legendre, sine (strings only); --modes defaults to 22, 30, 40, 30 for them",
+            "legendre, sine (strings only); --modes defaults by basis (simulations: "
+            + ", ".join(f"{n} ({b})" for b, n in BASIS_MODES.items())
+            + ")",
         )
 
     def profile_options(p: argparse.ArgumentParser, *, default_target: str) -> None:
@@ -708,7 +711,9 @@ def _parser() -> argparse.ArgumentParser:
         "--modes",
         type=types.modes_list(),
         default=None,
-        help="comma-separated n (default by --basis: layered 12,...,44; clamped 10,...,150)",
+        help="comma-separated n (default by --basis: "
+        + "; ".join(f"{b} {','.join(map(str, n))}" for b, n in CONVERGENCE_MODES.items())
+        + ")",
     )
     p.add_argument(
         "--intervals", type=types.count("--intervals", 1, types.MAX_INTERVALS), default=1000
@@ -780,7 +785,9 @@ def _parser() -> argparse.ArgumentParser:
         type=types.modes(),
         default=None,
         metavar="N",
-        help="cable modes in the NLP (default by --basis: layered 18, clamped 30)",
+        help="cable modes in the NLP (default by --basis: "
+        + ", ".join(f"{n} ({b})" for b, n in OPTIMAL_MODES.items())
+        + ")",
     )
     basis_option(p)
     p.add_argument(
