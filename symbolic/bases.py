@@ -278,9 +278,10 @@ BASES: dict[str, Callable[[int, LayerWidths | None], Basis]] = {
 }
 
 
-# The number of functions a command uses when none is given, by basis. Simulations: the
-# smallest n at which the paper's prototype trip is within 1 % in displacement and 0.1 % in
-# energy of the converged solution (layered 22: 0.6 %, 0.03 %; the band needs 18), for
+# The number of functions a command uses when none is given, by basis. Simulations: an n
+# at which the paper's prototype trip is within 1 % in displacement and 0.1 % in energy of
+# the converged solution with a margin (layered 22: 0.61 %, 0.026 %; 20 gives 0.84 %, 18
+# misses with 1.06 %; the band needs 18), for
 # clamped the paper's 30 (which converges the energy only), for legendre the band's 40.
 # The optimal profile's NLP needs E(T) only: layered 18 (the planned gain is the same as at
 # 12 to 0.01 points). Convergence studies: a sequence up to about twice the default.
