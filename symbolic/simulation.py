@@ -276,11 +276,20 @@ def _integrate_gauss(
     else:
         step = model.gauss_step_with_ends
         arguments = (x0, stage_motion, _ends_on_grid(ends, stage_times), h)
-    trip = step.mapaccum("gauss_trip", steps)
+    # The substeps of one output interval, then the intervals: a mapaccum over all steps at
+    # once unrolls 10^4 calls, whose construction cost as much as the trip itself.
+    x, step_h = ca.MX.sym("x", 2 * model.n), ca.MX.sym("h")
+    stages = [  # the motion (and the ends) at the stage times of the interval's substeps
+        ca.MX.sym(f"stages{k}", step.size1_in(k), step.size2_in(k) * substeps)
+        for k in range(1, step.n_in() - 1)
+    ]
+    last = step.mapaccum("gauss_substeps", substeps)(x, *stages, step_h)[:, -1]
+    interval_step = ca.Function("gauss_interval", [x, *stages, step_h], [last])
+    trip = interval_step.mapaccum("gauss_trip", grid.size - 1)
     started = time.perf_counter()
     out = np.asarray(trip(*arguments))
     wall = time.perf_counter() - started
-    states = np.hstack([x0[:, None], out[:, substeps - 1 :: substeps]])
+    states = np.hstack([x0[:, None], out])
     if not np.all(np.isfinite(states)):
         raise SimulationError(f"the {model.name} solution is not finite")
     return states, {"nsteps": steps, "step_s": h, "wall_time_s": wall}
