@@ -75,6 +75,7 @@ __all__ = [
 ]
 
 MOTION_INPUTS = ("l", "l_dot", "l_ddot")
+GAUSS_LINEAR_SOLVER = "lapacklu"  # CasADi's linear solver of the Gauss step (see _gauss)
 END_INPUTS = ("u_top", "u_top_dot", "u_top_ddot", "u_car", "u_car_dot", "u_car_ddot")
 
 
@@ -500,7 +501,11 @@ class CableModel:
         """``gauss_step(x, motion, h) -> x_next``: one step of the two-stage Gauss-Legendre
         method (:func:`gauss_next`) with this model's coefficients and matrices.
         ``motion`` holds (l, l̇, l̈) at the two Gauss points t + (½ ∓ √3/6) h as its
-        columns (3 x 2)."""
+        columns (3 x 2). The stage solve is LAPACK's LU with partial pivoting in CasADi's
+        virtual machine (:data:`GAUSS_LINEAR_SOLVER`), which cannot be generated as C:
+        1.3-1.4x faster in the optimal-profile NLP than CasADi's own QR compiled
+        (``benchmarks/bench_optimal_layered.py``); the compiled step of
+        :func:`gauss_step_of_coefficients` keeps the QR."""
         n = self.n
         x = ca.MX.sym("x", 2 * n)
         motion = ca.MX.sym("motion", 3, 2)
@@ -515,7 +520,7 @@ class CableModel:
             if with_ends
             else None
         )
-        x_next = gauss_next(x, K, G, h, f)
+        x_next = gauss_next(x, K, G, h, f, GAUSS_LINEAR_SOLVER)
         if f is not None:
             return ca.Function(
                 "gauss_step_ends",
@@ -622,7 +627,7 @@ class CableModel:
         return 0.5 * (K + K.T)
 
 
-def gauss_next(x: Any, K: list, G: list, h: Any, f: list | None = None) -> Any:
+def gauss_next(x: Any, K: list, G: list, h: Any, f: list | None = None, solver: str = "qr") -> Any:
     """One step of the two-stage Gauss-Legendre method (order 4, A-stable, with
     |R(iy)| = 1: the stiff boundary-layer modes of a layered basis neither grow nor damp,
     and the step is set by the accuracy of the low modes) for ẋ = [[0, I], [−K_j, −G_j]] x
@@ -647,7 +652,7 @@ def gauss_next(x: Any, K: list, G: list, h: Any, f: list | None = None) -> Any:
         if f is not None:
             rhs_i = rhs_i + h * (a[i][0] * f[0] + a[i][1] * f[1])
         rhs.append(rhs_i)
-    V = ca.solve(ca.vertcat(*blocks), ca.vertcat(*rhs), "qr", {})
+    V = ca.solve(ca.vertcat(*blocks), ca.vertcat(*rhs), solver, {})
     Vs = [V[:n], V[n:]]
     Qs = [q + h * (a[i][0] * Vs[0] + a[i][1] * Vs[1]) for i in range(2)]
     q_next = q + h / 2 * (Vs[0] + Vs[1])
