@@ -663,13 +663,17 @@ def gauss_next(x: Any, K: list, G: list, h: Any, f: list | None = None, solver: 
 
 
 @functools.lru_cache(maxsize=32)
-def gauss_step_of_coefficients(n: int, with_force: bool = False) -> ca.Function:
+def gauss_step_of_coefficients(n: int, with_force: bool = False, solver: str = "qr") -> ca.Function:
     """``gauss_step_c(x, c, [f,] matrices, h) -> x_next``: the Gauss step of
     :attr:`CableModel.gauss_step` for any cable of n functions, its coefficients ``c``
     (7 x 2, :data:`COEFFICIENTS` at the two Gauss points, :meth:`CableModel.coefficients_on`)
     and ``matrices`` (n x 7n, :attr:`CableModel.coefficient_matrices`) inputs, with
-    ``with_force`` a force per unit ρ ``f`` (n x 2, the moving ends'). One compiled
-    function serves every cable, basis and case of that n: nothing is compiled per design."""
+    ``with_force`` a force per unit ρ ``f`` (n x 2, the moving ends'). One function serves
+    every cable, basis and case of that n: nothing is built or compiled per design. The
+    stage solve is ``solver`` (CasADi's name): the simulator takes LAPACK's LU in CasADi's
+    virtual machine (:data:`GAUSS_LINEAR_SOLVER`), twice as fast on the prototype's trip at
+    n = 22 as CasADi's QR compiled to C (0.41 s against 0.78 s in one run); "qr" can be
+    generated as C."""
     x = ca.MX.sym("x", 2 * n)
     c = ca.MX.sym("c", len(COEFFICIENTS), 2)
     f = ca.MX.sym("f", n, 2)
@@ -684,7 +688,7 @@ def gauss_step_of_coefficients(n: int, with_force: bool = False) -> ca.Function:
     K = [total(j, "q") for j in range(2)]
     G = [total(j, "q_dot") for j in range(2)]
     forces = [f[:, 0], f[:, 1]] if with_force else None
-    x_next = gauss_next(x, K, G, h, forces)
+    x_next = gauss_next(x, K, G, h, forces, solver)
     inputs, names = [x, c, f, matrices, h], ["x", "c", "f", "matrices", "h"]
     if not with_force:
         del inputs[2], names[2]

@@ -18,6 +18,7 @@ import numpy as np
 from hoistcable.symbolic.bases import make_basis
 from hoistcable.symbolic.cable import (
     END_INPUTS,
+    GAUSS_LINEAR_SOLVER,
     CableModel,
     gauss_step_of_coefficients,
     initial_state,
@@ -316,9 +317,7 @@ def _integrate_gauss(
         force = ca.Function("end_force", [m, e], [model.end_force(m, e)])
         end_stages = _ends_on_grid(ends, stage_times)
         per_step.append(np.asarray(force.map(stage_times.size)(stage_motion, end_stages)))
-    compiled_step = compiled(
-        gauss_step_of_coefficients(model.n, ends is not None), expand=False, derivatives=()
-    )
+    compiled_step = gauss_step_of_coefficients(model.n, ends is not None, GAUSS_LINEAR_SOLVER)
     # the matrices as a constant of the calling graph: an input of the mapaccum would be
     # copied for every step (7 times slower at n = 10)
     x, h_in = ca.MX.sym("x", 2 * model.n), ca.MX.sym("h")
