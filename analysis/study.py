@@ -63,6 +63,9 @@ class StudySettings:
     optimal_modes: int = 12
     optimal_intervals: int = 40
     robust_modes: int = 10
+    # the robust objective integrates 2n trajectories: on the stiff layered basis one solve
+    # took 90 s where the clamped basis at n = 10 takes a few
+    robust_basis: str = "clamped"
     design_simulations: int = 30  # feasible designs simulated by the search; 0: no search
     design_modes: int | None = None  # the search's own default (layered n = 10)
     workers: int = 2  # processes for the optima (fan_out); below 2, all in this process
@@ -311,7 +314,12 @@ class Study:
             out.append(
                 (
                     "optimum",
-                    {"objective": objective, "modes": s.robust_modes, "robust_metrics": True},
+                    {
+                        "objective": objective,
+                        "modes": s.robust_modes,
+                        "basis": s.robust_basis,
+                        "robust_metrics": True,
+                    },
                 )
             )
         return out
@@ -401,10 +409,15 @@ class Study:
         ``robust_modes``, with their mean and worst-case amplification of the energy over
         all initial states (objective ``robust``)."""
         s = self.settings
-        out: dict[str, Any] = {"basis": s.basis, "modes": s.robust_modes}
+        out: dict[str, Any] = {"basis": s.robust_basis, "modes": s.robust_modes}
         self.prefetch(self.optima_requests())
         for objective in ("final-energy", "robust"):
-            r = self.optimum(objective=objective, modes=s.robust_modes, robust_metrics=True)
+            r = self.optimum(
+                objective=objective,
+                modes=s.robust_modes,
+                basis=s.robust_basis,
+                robust_metrics=True,
+            )
             out[objective] = {
                 **r.info["amplification"],
                 "residual_energy_nlp_J": r.residual_energy_nlp_J,
