@@ -38,6 +38,21 @@ side, per unit ρ (sum over the two ends j, coefficients of :data:`COEFFICIENTS`
 P0 = ∫σ ψ_k, P1 = ∫(1−ξ) σ' ψ_k, P2 = ∫(1−ξ)² σ'' ψ_k, Q0 = ∫σ'' ψ_k,
 Q1 = ∫(1−ξ) σ'' ψ_k, R = ∫σ' ψ_k (:attr:`CableModel.shift_projections`).
 
+Damping (``damping_ratio`` ζ, default 0: the paper's undamped model, the same expressions
+to the bit): modal, ζ in every mode of the rope at rest and at the current length,
+C(l) = V diag(2ζ ω_n) Vᵀ = 2ζ K(l)^(1/2) for K(l) = c_E E + c_D D + c_F F at rest
+(:meth:`CableModel.damping_matrix`). It acts on the dynamic part of the remainder,
+q − q_ps, q_ps = g(l) (u_car − u_top) the rope's static shape for the ends' current offsets
+(:meth:`CableModel.pseudo_static_remainder`, K q = f of the ends' tension terms at rest), so
+a rigid or quasi-static sway is not damped:
+
+    q̈ = [Eq. 58 and f] − C(l) [q̇ − g(l) (u̇_car − u̇_top)],
+
+(the rate of q_ps at the current length; its change with l is left out). The frequency
+domain of :mod:`symbolic.sway` solves the same operator, iω C (Q − Q_ps). CasADi
+expressions take C(l) and g(l) from a Chebyshev fit over the system's travel
+(:attr:`CableModel.damping_fit`, error stated there).
+
 Inputs are named groups: ``x`` = (q, q̇) and ``motion`` = (l, l̇, l̈) at the same time, and
 for moving ends ``ends`` = :data:`END_INPUTS`. The
 tension law is the system's (Eq. 53 for the prototype, the band loop of Sec. 5.2 for the
@@ -187,6 +202,7 @@ class CableModel:
         *,
         tension: str = "system",
         bending_stiffness_N_m2: float | None = None,
+        damping_ratio: float = 0.0,
         **tension_options: float,
     ) -> None:
         if not isinstance(system, System):
@@ -224,12 +240,19 @@ class CableModel:
             )
         self.n = modes
         self.integrals = modal_integrals(self.basis)
+        if not (isinstance(damping_ratio, int | float) and 0 <= damping_ratio < 1):
+            raise ParameterError("damping_ratio", damping_ratio, "must be a number in [0, 1)")
+        self.damping_ratio = float(damping_ratio)
 
     def with_system(self, system: System) -> CableModel:
         """The same basis, integrals and tension law with the parameters of ``system``,
         whose ρ, EI and tension inputs may be CasADi symbols (for Jacobians in them); its
         expressions (:meth:`xdot`, :meth:`energy_expression`, :meth:`rk4_expression`)
         then depend on those symbols."""
+        if self.damping_ratio:
+            raise ParameterError(
+                "damping_ratio", self.damping_ratio, "needs numeric parameters: use 0 here"
+            )
         other = copy.copy(self)
         for cached in (
             "rhs",
@@ -261,6 +284,7 @@ class CableModel:
             self.tension_name,
             self.tension_options,
             self.bending_stiffness_N_m2,
+            self.damping_ratio,
         )
 
     # -- coefficients and tension --------------------------------------------------------
@@ -351,6 +375,9 @@ class CableModel:
         acceleration = self._acceleration(x, c)
         if ends is not None:
             acceleration = acceleration + self.end_force(motion, ends, c)
+        if self.damping_ratio:
+            C, force = self.damping_terms(motion[0], ends)
+            acceleration = acceleration - ca.mtimes(C, x[self.n :]) + force
         return ca.vertcat(x[self.n :], acceleration)
 
     @functools.cached_property
@@ -400,6 +427,92 @@ class CableModel:
                 )
             )
         return -ca.sqrt(motion[0]) * total
+
+    # -- modal damping ------------------------------------------------------------------
+    def rest_stiffness(self, length_m: float) -> np.ndarray:
+        """K/ρ at rest and frozen length, symmetrised (its eigenvalues are ω_n²)."""
+        c = self.coefficients(float(length_m), 0.0, 0.0)
+        K = sum(
+            ck * self.matrix(m) for ck, (_, m, v) in zip(c, COEFFICIENTS, strict=True) if v == "q"
+        )
+        return 0.5 * (K + K.T)
+
+    def damping_matrix(self, length_m: float, damping_ratio: float | None = None) -> np.ndarray:
+        """C = V diag(2ζ ω_n) Vᵀ = 2ζ K^(1/2) at ``length_m`` (module docstring), with the
+        model's ζ unless ``damping_ratio`` is given."""
+        zeta = self.damping_ratio if damping_ratio is None else float(damping_ratio)
+        lam, V = np.linalg.eigh(self.rest_stiffness(length_m))
+        if lam[0] <= 0:
+            raise ParameterError(
+                "length_m", length_m, "gives a rope without tension (K not positive)"
+            )
+        return (V * (2 * zeta * np.sqrt(lam))) @ V.T
+
+    def pseudo_static_remainder(self, length_m: float) -> np.ndarray:
+        """g(l): the remainder's coordinates of the rope's static shape per unit
+        u_car − u_top (K g = the at-rest tension terms of :meth:`end_force` for u_car = 1;
+        a rigid translation gives none)."""
+        l = float(length_m)
+        k = self._named((l, 0.0, 0.0))
+        P = self.shift_projections
+        f = np.sqrt(l) * (k["D"] * P["Q0"][:, 1] + k["E"] * (P["Q1"][:, 1] - P["R"][:, 1]))
+        return np.linalg.solve(self.rest_stiffness(l), f)
+
+    @functools.cached_property
+    def damping_fit(self) -> dict[str, Any]:
+        """Chebyshev interpolants in l over the travel (5 % margin) of l K(l)^(1/2) and
+        g(l)/√l (both vary slowly: ω_n ~ 1/l, g ~ √l): 64 Chebyshev nodes, the series cut
+        where its coefficients fall below 1e-11 of the largest; ``error`` is the largest
+        error at the 63 midpoints between the nodes relative to each entry's largest value."""
+        e = self.system.elevator
+        lo = 0.95 * min(e.initial_length_m, e.final_length_m)
+        hi = 1.05 * max(e.initial_length_m, e.final_length_m)
+
+        def values(s: np.ndarray) -> np.ndarray:
+            rows = []
+            for l in lo + (hi - lo) * (s + 1) / 2:
+                B = l * self.damping_matrix(l, 0.5)  # 2ζ = 1
+                rows.append(np.concatenate([B.ravel(), self.pseudo_static_remainder(l) / l**0.5]))
+            return np.array(rows)
+
+        nodes = 64
+        theta = np.pi * (np.arange(nodes) + 0.5) / nodes
+        table = values(np.cos(theta))
+        coef = (2 / nodes) * np.cos(np.outer(np.arange(nodes), theta)) @ table
+        coef[0] /= 2
+        size = np.abs(coef).max(axis=1)
+        degree = int(np.nonzero(size > 1e-11 * size.max())[0].max())
+        coef = coef[: degree + 1]
+        check = np.cos(np.pi * np.arange(1, nodes) / nodes)
+        exact = values(check)
+        fitted = np.polynomial.chebyshev.chebval(check, coef).T
+        error = float(np.max(np.abs(fitted - exact) / (np.abs(exact).max(axis=0) + 1e-300)))
+        return {"range_m": (lo, hi), "coefficients": coef, "degree": degree, "error": error}
+
+    def damping_terms(self, length: Any, ends: Any | None = None) -> tuple[Any, Any]:
+        """C(l) and C(l) g(l) (u̇_car − u̇_top) (0 without ``ends``) as CasADi expressions
+        of the fit :attr:`damping_fit`; the damping force is −C q̇ plus the second."""
+        fit, n = self.damping_fit, self.n
+        lo, hi = fit["range_m"]
+        s = (2 * length - (lo + hi)) / (hi - lo)
+        T = [1, s]
+        for _ in range(2, fit["degree"] + 1):
+            T.append(2 * s * T[-1] - T[-2])
+        coef = fit["coefficients"]
+        flat = sum(T[k] * ca.DM(coef[k]) for k in range(fit["degree"] + 1))
+        C = (2 * self.damping_ratio / length) * ca.reshape(flat[: n * n], n, n)
+        if ends is None:
+            return C, 0
+        g = ca.sqrt(length) * flat[n * n :]
+        return C, ca.mtimes(C, g) * (ends[4] - ends[1])
+
+    def _damped_stages(self, G: list, f: list | None, motion: Any, ends: Any | None):
+        """The Gauss stages' velocity matrices and forces with the modal damping."""
+        terms = [
+            self.damping_terms(motion[0, j], None if ends is None else ends[:, j]) for j in (0, 1)
+        ]
+        G = [G[j] + terms[j][0] for j in (0, 1)]
+        return G, None if f is None else [f[j] + terms[j][1] for j in (0, 1)]
 
     def energy_expression(self, x: Any, motion: Any) -> Any:
         """E of Eq. (61) [J] as an expression of x and motion, with R = 2ρ (l̇/l) A
@@ -521,6 +634,8 @@ class CableModel:
             if with_ends
             else None
         )
+        if self.damping_ratio:  # C(l) joins c_G A; its pseudo-static part joins f
+            G, f = self._damped_stages(G, f, motion, ends if with_ends else None)
         I = ca.DM.eye(n)
         blocks, rhs = [], []
         for i in range(2):

@@ -179,6 +179,8 @@ def _integrate_cvodes(
     n, system = model.n, model.system
     if ends is not None:
         backend = "with-ends"
+    if backend == "native" and model.damping_ratio:
+        backend = "mx"  # the C kernel holds the undamped Eq. (58) only
     t = ca.MX.sym("t")
     x = ca.MX.sym("x", 2 * n)
     l, l_dot, l_ddot = motion(t)

@@ -29,7 +29,8 @@ The boundary terms of the integration by parts vanish because ψ_k = 0 at the en
 bending term vanishes: s is cubic in x, so s_xxxx = 0, and in the weak form
 ∫ s_xx φ_k'' dx = [s_xx φ_k'] − [s_xxx φ_k] = 0 since ψ_k = ψ_k' = 0 at both ends.
 
-Damping: modal, ratio ζ in every mode of K (C = V diag(2ζω_n) Vᵀ for K = V diag(ω_n²) Vᵀ),
+Damping: modal, ratio ζ in every mode of K (C = V diag(2ζω_n) Vᵀ for K = V diag(ω_n²) Vᵀ,
+:meth:`CableModel.damping_matrix`, the operator of the time domain too),
 acting on the dynamic part of the motion, q − q_ps, where q_ps = −K⁻¹ P_K/ρ is the
 pseudo-static remainder under the tension part P_K of P (the rope's static shape for the
 ends' current offsets). So a rigid or quasi-static motion is not damped, and the damping
@@ -50,7 +51,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hoistcable.symbolic.building import Building, Harmonics
-from hoistcable.symbolic.cable import COEFFICIENTS, CableModel, shift_functions
+from hoistcable.symbolic.cable import CableModel, shift_functions
 from hoistcable.symbolic.errors import ParameterError
 
 __all__ = ["FloorResponse", "RopeSway", "floor_response"]
@@ -95,14 +96,7 @@ class RopeSway:
     def stiffness(self, length_m: float) -> np.ndarray:
         """K/ρ at rest and frozen length (the matrix whose eigenvalues give
         :meth:`CableModel.frozen_frequencies_Hz` with the model's tension law)."""
-        m = self.model
-        c = m.coefficients(float(length_m), 0.0, 0.0)
-        K = sum(
-            ck * m.matrix(name)
-            for ck, (_, name, v) in zip(c, COEFFICIENTS, strict=True)
-            if v == "q"
-        )
-        return 0.5 * (K + K.T)
+        return self.model.rest_stiffness(length_m)
 
     def _tension_forcing(self, length_m: float) -> np.ndarray:
         """P_K/ρ per unit of (u_car − u_top)."""
@@ -128,16 +122,15 @@ class RopeSway:
         top = np.atleast_1d(np.asarray(top_m, dtype=complex))
         car = np.atleast_1d(np.asarray(car_m, dtype=complex))
         K = self.stiffness(l)
-        lam, V = np.linalg.eigh(K)
+        lam = np.linalg.eigvalsh(K)
         if lam[0] <= 0:
             raise ParameterError(
                 "rope_length_m", l, "gives a rope without tension (K not positive)"
             )
-        omega_n = np.sqrt(lam)
-        C = (V * (2 * damping_ratio * omega_n)) @ V.T
+        C = self.model.damping_matrix(l, damping_ratio)  # the time domain's operator
         PK = np.outer(car - top, self._tension_forcing(l))  # (frequencies, n)
         PM = -(omega**2)[:, None] * np.sqrt(l) * (np.outer(top, p.m0) + np.outer(car, p.m1))
-        Qps = -np.linalg.solve(K, PK.T).T
+        Qps = np.outer(car - top, self.model.pseudo_static_remainder(l))
         out = np.empty_like(PK)
         eye = np.eye(self.model.n)
         for j, w in enumerate(omega):
