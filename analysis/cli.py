@@ -497,11 +497,34 @@ def _cmd_sway(args: argparse.Namespace) -> int:
         basis=args.basis,
         frequencies=args.frequencies,
     )
-    if args.plot:
-        from hoistcable.analysis.plots import save_figure
+    trips = None
+    if args.trip_plot and not args.trip:
+        raise ParameterError("--trip-plot", args.trip_plot, "draws the trips: give --trip too")
+    if args.trip:
+        from hoistcable.analysis.sway_trips import trip_study
 
+        if args.trip_plot:
+            check_writable(args.trip_plot, force=args.force)
+        trips = trip_study(load_case(args.config), study, optimal=not args.no_optimal)
+    if args.plot or args.trip_plot:
+        from hoistcable.analysis.plots import save_figure
+    if args.plot:
         save_figure(plot_sway(study), args.plot, force=args.force)
-    print(json.dumps(study.summary(), indent=2) if args.json else format_sway(study))
+    if trips and args.trip_plot:
+        from hoistcable.analysis.sway_trips import plot_trips
+
+        save_figure(plot_trips(trips), args.trip_plot, force=args.force)
+    if args.json:
+        summary = study.summary()
+        if trips:
+            summary["trips"] = trips.summary()
+        print(json.dumps(summary, indent=2))
+    else:
+        print(format_sway(study))
+        if trips:
+            from hoistcable.analysis.sway_trips import format_trips
+
+            print(format_trips(trips))
     return 0
 
 
@@ -938,6 +961,14 @@ def _parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--plot", metavar="FILE.png", help="draw the resonance map and the amplitudes")
+    p.add_argument(
+        "--trip",
+        action="store_true",
+        help="trips through the resonance band under the harmonic sway: quintic, ruckig, "
+        "the optimal profile and slower ruckig runs",
+    )
+    p.add_argument("--no-optimal", action="store_true", help="--trip without the optimal profile")
+    p.add_argument("--trip-plot", metavar="FILE.png", help="draw the trips' envelopes (--trip)")
     p.add_argument("--force", action="store_true", help="replace an existing plot")
 
     p = sub.add_parser(

@@ -29,6 +29,7 @@ __all__ = [
     "initial_modal_state",
     "quartic_disturbance",
     "simulate",
+    "whole_field_energy",
 ]
 
 Shape = Callable[[np.ndarray], np.ndarray]
@@ -135,7 +136,7 @@ def _shift_field(
     return value, local, material
 
 
-def _whole_field_energy(
+def whole_field_energy(
     model: CableModel,
     states: np.ndarray,
     motion_grid: np.ndarray,
@@ -403,7 +404,7 @@ def simulate(
     if end_grid is None:
         energy = np.asarray(model.energy.map(grid.size)(states, motion_grid)).ravel()
     else:
-        energy = _whole_field_energy(model, states, motion_grid, end_grid, T0a_grid)
+        energy = whole_field_energy(model, states, motion_grid, end_grid, T0a_grid)
     q, qd = states[:n].T, states[n:].T
     d = system.disturbance.particle_offset_m
     xi_p = 1.0 - d / l_grid

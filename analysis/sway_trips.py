@@ -1,0 +1,337 @@
+"""Trips under building sway: the car travelling through the rope's resonance band while
+the building sways harmonically, for several profiles and a slower run.
+
+The car departs from its floor with the rope in its damped steady state there (parked
+under the sway, :mod:`symbolic.sway`) and travels under the same sway; the response is
+linear in the sway, so the responses y_c and y_s to a cos ωt and a sin ωt give every phase
+φ of the sway, y_φ = cos φ y_c − sin φ y_s, and the worst phase at each point and time,
+|y| = √(y_c² + y_s²). The worst energy at arrival over φ is the larger eigenvalue of the
+2 x 2 form E(φ) = (cos φ, −sin φ) [[E_cc, E_cs], [E_cs, E_ss]] (cos φ, −sin φ)ᵀ, its
+cross term by polarisation (one more energy evaluation, no more simulation).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from hoistcable.planning.motion import car_motion
+from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.planning.ruckig_trajectory import plan_ruckig
+from hoistcable.symbolic.building import Building, Harmonics
+from hoistcable.symbolic.cable import CableModel, shift_functions
+from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.simulation import simulate, whole_field_energy
+from hoistcable.symbolic.sway import RopeSway
+
+__all__ = [
+    "SLOWER_SPEEDS",
+    "TripStudy",
+    "TripUnderSway",
+    "format_trips",
+    "plot_trips",
+    "sway_ends",
+    "trip_profiles",
+    "trip_study",
+    "trip_under_sway",
+]
+
+SLOWER_SPEEDS = (0.75, 0.5)  # fractions of v_max of the slower ruckig runs
+_SHAPE_DEGREE = 24  # Chebyshev degree of φ on [0, 1]: exact for linear, < 1e-13 otherwise
+
+
+def _shape_expression(building: Building, height: ca.SX) -> ca.SX:
+    """φ(z/H) as a CasADi expression: the Chebyshev interpolant of the building's mode
+    shape (smooth on [0, 1])."""
+    s = np.cos(np.pi * (np.arange(_SHAPE_DEGREE + 1) + 0.5) / (_SHAPE_DEGREE + 1))
+    values = building.shape(building.height_m * (s + 1) / 2)
+    coef = np.polynomial.chebyshev.chebfit(s, values, _SHAPE_DEGREE)
+    x = 2 * height / building.height_m - 1
+    T, total = [1, x], coef[0] + coef[1] * x
+    for k in range(2, _SHAPE_DEGREE + 1):
+        T.append(2 * x * T[-1] - T[-2])
+        total = total + coef[k] * T[-1]
+    return total
+
+
+def sway_ends(
+    building: Building, motion: ca.Function, sway: Harmonics, phase: float
+) -> ca.Function:
+    """(u_top, u̇_top, ü_top, u_car, u̇_car, ü_car)(t) of a harmonic sway of phase φ,
+    u_top = |a| cos(ωt + φ), u_car = u_top φ(z_car(t))/φ(z_top), z_car = z_top − l(t)."""
+    t = ca.SX.sym("t")
+    omega = 2 * np.pi * float(sway.frequency_Hz[0])
+    top = float(np.abs(sway.amplitude_m[0])) * ca.cos(omega * t + phase)
+    z_top = building.machine_room_height_m
+    ratio = _shape_expression(building, z_top - motion(t)[0]) / float(building.shape(z_top))
+    rows = []
+    for u in (top, top * ratio):
+        u_dot = ca.jacobian(u, t)
+        rows += [u, u_dot, ca.jacobian(u_dot, t)]
+    return ca.Function("sway_ends", [t], [ca.vertcat(*rows)])
+
+
+@dataclass(frozen=True)
+class TripUnderSway:
+    """One profile's trip under the sway, worst over the sway's phase."""
+
+    name: str
+    duration_s: float
+    peak_velocity_m_s: float
+    time_s: np.ndarray
+    floor: np.ndarray  # the car's floor (fractional) at each time
+    envelope_m: np.ndarray  # largest |y − u_building| along the rope, worst phase
+    arrival_energy_J: float  # worst over the phase
+    departure_energy_J: float  # the parked steady state's, worst over the phase
+
+    @property
+    def peak_m(self) -> float:
+        return float(self.envelope_m.max())
+
+    @property
+    def peak_floor(self) -> float:
+        return float(self.floor[int(np.argmax(self.envelope_m))])
+
+    def as_dict(self, samples: int = 200) -> dict:
+        step = max(1, self.time_s.size // samples)
+        return {
+            "name": self.name,
+            "duration_s": self.duration_s,
+            "peak_velocity_m_s": self.peak_velocity_m_s,
+            "peak_relative_displacement_m": self.peak_m,
+            "peak_floor": self.peak_floor,
+            "arrival_energy_J": self.arrival_energy_J,
+            "departure_energy_J": self.departure_energy_J,
+            "time_s": self.time_s[::step].tolist(),
+            "floor": self.floor[::step].tolist(),
+            "envelope_m": self.envelope_m[::step].tolist(),
+        }
+
+
+def _steady_start(rope: RopeSway, length_m: float, omega: float, top, car, zeta: float):
+    """y(ξ, 0) and y_t(ξ, 0) of the parked steady state (complex amplitudes top, car)."""
+    Q = rope.remainder(length_m, omega, top, car, zeta)[0]
+    basis = rope.model.basis
+
+    def field(xi, coefficients, a_top, a_car):
+        ends = shift_functions(xi) @ np.array([a_top, a_car])
+        return ends + basis.evaluate(xi, 0) @ coefficients / np.sqrt(length_m)
+
+    return (
+        lambda xi: field(xi, Q, top, car).real,
+        lambda xi: field(xi, 1j * omega * Q, 1j * omega * top, 1j * omega * car).real,
+    )
+
+
+def trip_under_sway(
+    model: CableModel,
+    building: Building,
+    profile: PiecewiseProfile,
+    sway: Harmonics,
+    *,
+    name: str,
+    intervals: int = 600,
+    points: int = 101,
+) -> TripUnderSway:
+    """The trip of ``profile`` from the elevator's l0 under the harmonic ``sway`` (model's
+    ζ), started on the parked steady state; worst over the sway's phase."""
+    if sway.frequency_Hz.size != 1:
+        raise ParameterError("sway", sway.source, "a trip needs a harmonic sway (one frequency)")
+    e = model.system.elevator
+    motion = car_motion(profile, e.initial_length_m)
+    l0, omega = e.initial_length_m, 2 * np.pi * float(sway.frequency_Hz[0])
+    a = float(np.abs(sway.amplitude_m[0]))
+    z_top = building.machine_room_height_m
+    ratio0 = float(building.shape(z_top - l0) / building.shape(z_top))
+    rope = RopeSway(model)
+    xi = np.linspace(0.0, 1.0, points)
+    runs = {}
+    for label, phase, amplitude in (("c", 0.0, a), ("s", -np.pi / 2, -1j * a)):
+        shape, velocity = _steady_start(
+            rope, l0, omega, amplitude, ratio0 * amplitude, model.damping_ratio
+        )
+        runs[label] = simulate(
+            model,
+            motion,
+            profile.end_time_s,
+            intervals=intervals,
+            initial_displacement=shape,
+            initial_velocity=velocity,
+            ends=sway_ends(building, motion, sway, phase),
+        )
+    c, s = runs["c"], runs["s"]
+    heights = z_top - xi[None, :] * c.length_m[:, None]
+    share = building.shape(heights) / building.shape(z_top)
+    relative = [r.field(xi) - r.end_motion[0][:, None] * share for r in (c, s)]
+    envelope = np.sqrt(relative[0] ** 2 + relative[1] ** 2).max(axis=1)
+    floor = 1 + (z_top - c.length_m) / building.floor_height_m
+    return TripUnderSway(
+        name=name,
+        duration_s=profile.duration_s,
+        peak_velocity_m_s=profile.peak_velocity_m_s,
+        time_s=c.time_s,
+        floor=floor,
+        envelope_m=envelope,
+        arrival_energy_J=_worst_energy(model, c, s, -1),
+        departure_energy_J=_worst_energy(model, c, s, 0),
+    )
+
+
+def _worst_energy(model: CableModel, c, s, index: int) -> float:
+    """max over φ of the whole-field energy at output ``index`` (module docstring)."""
+    k = slice(index, None if index == -1 else index + 1)
+    motion = np.vstack([c.length_m[k], c.length_dot_m_s[k], c.length_ddot_m_s2[k]])
+    tension = c.top_of_car_tension_N[k]
+
+    def energy(weight_c: float, weight_s: float) -> float:
+        q = weight_c * c.q[k] + weight_s * s.q[k]
+        q_dot = weight_c * c.q_dot[k] + weight_s * s.q_dot[k]
+        ends = weight_c * c.end_motion[:, k] + weight_s * s.end_motion[:, k]
+        states = np.vstack([q.T, q_dot.T])
+        return float(whole_field_energy(model, states, motion, ends, tension)[0])
+
+    Ecc, Ess = energy(1.0, 0.0), energy(0.0, 1.0)
+    Ecs = energy(np.sqrt(0.5), np.sqrt(0.5)) - 0.5 * (Ecc + Ess)
+    return float(np.linalg.eigvalsh(np.array([[Ecc, Ecs], [Ecs, Ess]]))[-1])
+
+
+def trip_profiles(
+    reference: PiecewiseProfile,
+    optimal: PiecewiseProfile | None = None,
+    slower: tuple[float, ...] = SLOWER_SPEEDS,
+) -> dict[str, PiecewiseProfile]:
+    """The profiles of a trip study: the quintic ``reference``, ruckig at its peak |v|,
+    |a|, |j|, the ``optimal`` one when given, and ruckig at the ``slower`` fractions of the
+    peak speed (the same |a| and |j|): a slower run through the resonance band."""
+    v, acc, jerk = (
+        reference.peak_velocity_m_s,
+        reference.peak_acceleration_m_s2,
+        reference.peak_jerk_m_s3,
+    )
+    out = {"quintic": reference, "ruckig": plan_ruckig(reference.travel_m, v, acc, jerk)}
+    if optimal is not None:
+        out["optimal"] = optimal
+    for fraction in slower:
+        if not 0 < fraction < 1:
+            raise ParameterError("slower", fraction, "must be fractions of v_max in (0, 1)")
+        out[f"ruckig at {fraction:g} v_max"] = plan_ruckig(
+            reference.travel_m, fraction * v, acc, jerk
+        )
+    return out
+
+
+@dataclass(frozen=True)
+class TripStudy:
+    """Trips through the building's resonance band: one :class:`TripUnderSway` a profile
+    and the floors where the rope's first frequency lies within the band."""
+
+    target: str
+    building_frequency_Hz: float
+    band_Hz: tuple[float, float]
+    resonant_floors: list[int]
+    damping_ratio: float
+    trips: list[TripUnderSway]
+
+    def best(self, key: str) -> str:
+        """The profile with the least ``peak`` displacement or ``arrival`` energy."""
+        value = {"peak": lambda r: r.peak_m, "arrival": lambda r: r.arrival_energy_J}[key]
+        return min(self.trips, key=value).name
+
+    def summary(self, samples: int = 200) -> dict:
+        return {
+            "target": self.target,
+            "building_frequency_Hz": self.building_frequency_Hz,
+            "band_Hz": list(self.band_Hz),
+            "resonant_floors": self.resonant_floors,
+            "damping_ratio": self.damping_ratio,
+            "least_peak": self.best("peak"),
+            "least_arrival_energy": self.best("arrival"),
+            "trips": [r.as_dict(samples) for r in self.trips],
+        }
+
+
+def trip_study(
+    case,
+    study,
+    *,
+    optimal: bool = True,
+    slower: tuple[float, ...] = SLOWER_SPEEDS,
+    intervals: int = 600,
+    optimal_options: dict | None = None,
+) -> TripStudy:
+    """The trips of :func:`trip_profiles` under the harmonic sway of ``study`` (a
+    :class:`analysis.sway_study.SwayStudy`: its target, building, sway, ζ, modes and
+    basis); ``optimal`` adds :func:`planning.optimal.optimize_profile`'s final-energy
+    optimum of the target's cable (``optimal_options`` passed on)."""
+    from hoistcable.planning.catalog import named_profile
+
+    if study.sway.frequency_Hz.size != 1:
+        raise ParameterError(
+            "--trip", study.sway.source, "needs a harmonic sway: not with --record or --random"
+        )
+    system = case.target(study.target)
+    reference = named_profile(case, "quintic", study.target)
+    best = None
+    if optimal:
+        from hoistcable.planning.optimal import optimize_profile
+
+        best = optimize_profile(system, **(optimal_options or {})).profile
+    model = CableModel(system, study.modes, study.basis, damping_ratio=study.damping_ratio)
+    trips = [
+        trip_under_sway(model, study.building, p, study.sway, name=name, intervals=intervals)
+        for name, p in trip_profiles(reference, best, slower).items()
+    ]
+    m = study.map
+    first = m.frequencies_Hz[:, 0]
+    lo, hi = m.band_Hz
+    crossing = [int(f) for f, f1 in zip(m.floors, first, strict=True) if lo <= f1 <= hi]
+    return TripStudy(
+        study.target, m.building_frequency_Hz, (lo, hi), crossing, study.damping_ratio, trips
+    )
+
+
+def format_trips(trips: TripStudy) -> str:
+    """One line a profile, then which is best by peak and by arrival energy."""
+    floors = trips.resonant_floors
+    where = f"floors {floors[0]}-{floors[-1]}" if floors else "no floor"
+    lines = [
+        f"trips under sway ({trips.target}, building {trips.building_frequency_Hz:.4g} Hz, "
+        f"rope's first mode in the band at {where}, ζ = {trips.damping_ratio:g}; worst over "
+        "the sway's phase; the car departs with the rope in its parked steady state):",
+        f"{'profile':>24} {'T [s]':>7} {'v [m/s]':>8} {'peak rel. [m]':>13} {'at floor':>8} "
+        f"{'E arrival [J]':>13}",
+    ]
+    for r in trips.trips:
+        lines.append(
+            f"{r.name:>24} {r.duration_s:>7.4g} {r.peak_velocity_m_s:>8.4g} {r.peak_m:>13.4g} "
+            f"{r.peak_floor:>8.1f} {r.arrival_energy_J:>13.4g}"
+        )
+    lines.append(
+        f"least peak displacement: {trips.best('peak')}; least energy at arrival: "
+        f"{trips.best('arrival')} (energy parked at departure "
+        f"{trips.trips[0].departure_energy_J:.4g} J)"
+    )
+    return "\n".join(lines)
+
+
+def plot_trips(trips: TripStudy, axis=None):
+    """The envelope of the rope's largest displacement relative to the shaft against the
+    car's floor, one line a profile, the resonance band's floors shaded."""
+    import matplotlib.pyplot as plt
+
+    fig = None
+    if axis is None:
+        fig, axis = plt.subplots(figsize=(7.5, 4.5))
+    for r in trips.trips:
+        axis.plot(r.floor, r.envelope_m, lw=1.2, label=f"{r.name} ({r.duration_s:.3g} s)")
+    if trips.resonant_floors:
+        f = trips.resonant_floors
+        axis.axvspan(f[0] - 0.5, f[-1] + 0.5, color="tab:red", alpha=0.15, label="f1 in the band")
+    axis.set_xlabel("floor of the car")
+    axis.set_ylabel("largest rope displacement relative to the shaft [m]")
+    axis.set_title(f"trips through resonance, worst sway phase, ζ = {trips.damping_ratio:g}")
+    axis.grid(True, alpha=0.3)
+    axis.legend(fontsize=8)
+    return fig if fig is not None else axis.figure
