@@ -108,6 +108,7 @@ class SwayStudy:
     basis: str
     frequencies: int
     warnings: list[str] = field(default_factory=list)
+    wind: dict = field(default_factory=dict)
 
     @property
     def safe_floors(self) -> list[int]:
@@ -137,8 +138,59 @@ class SwayStudy:
             "safe_floors": self.safe_floors,
             "floors_to_avoid": self.floors_to_avoid,
             "lab_counterpart": self.lab,
+            "wind": self.wind,
             "warnings": self.warnings,
         }
+
+
+WIND_SAMPLES = 9  # frequencies across the building's band for the wind recommendation
+
+
+def _zones(floors: list[int]) -> list[list[int]]:
+    """Runs of consecutive floors as [first, last]."""
+    out: list[list[int]] = []
+    for f in floors:
+        if out and f == out[-1][1] + 1:
+            out[-1][1] = f
+        else:
+            out.append([f, f])
+    return out
+
+
+def wind_recommendation(
+    rope: RopeSway,
+    building: Building,
+    sway: Harmonics,
+    band: float,
+    damping_ratio: float,
+    clearance_m: float,
+) -> dict:
+    """Where to park the car under wind: the wind sways the building in its first mode,
+    at a frequency known only within ±band; a floor is recommended when the rope's steady
+    sway relative to the shaft stays below the clearance at every one of
+    :data:`WIND_SAMPLES` frequencies across the band (amplitude the sway's peak), the
+    floors ranked by that worst amplitude. The zones to avoid are the runs of the others."""
+    f0 = sway.dominant_frequency_Hz
+    frequencies = f0 * np.linspace(1 - band, 1 + band, WIND_SAMPLES)
+    worst = {
+        int(floor): float(
+            rope.relative_amplitudes(
+                building, int(floor), frequencies, sway.peak_m, damping_ratio
+            ).max()
+        )
+        for floor in building.floors
+    }
+    park = sorted((f for f, a in worst.items() if a < clearance_m), key=worst.get)
+    avoid = sorted(f for f, a in worst.items() if a >= clearance_m)
+    return {
+        "frequencies_Hz": frequencies.tolist(),
+        "top_amplitude_m": sway.peak_m,
+        "clearance_m": clearance_m,
+        "park_floors": park,
+        "best_floor": park[0] if park else None,
+        "zones_to_avoid": _zones(avoid),
+        "worst_relative_amplitude_m": {str(f): a for f, a in worst.items()},
+    }
 
 
 def _model_against_prototype(
@@ -204,6 +256,7 @@ def sway_study(
         for f in here.floors
     ]
     lab["first_frequency_ratio"] = _model_against_prototype(case, building, s, modes, basis)
+    wind = wind_recommendation(rope, here, sway, band, zeta, clearance)
     e = system.elevator
     warnings = []
     lengths = fmap.rope_length_m
@@ -214,7 +267,19 @@ def sway_study(
             "which the basis was built"
         )
     return SwayStudy(
-        target, here, sway, zeta, clearance, fmap, floors, lab, modes, basis, frequencies, warnings
+        target,
+        here,
+        sway,
+        zeta,
+        clearance,
+        fmap,
+        floors,
+        lab,
+        modes,
+        basis,
+        frequencies,
+        warnings,
+        wind,
     )
 
 
@@ -248,6 +313,7 @@ def format_sway(study: SwayStudy) -> str:
         f"safe parking floors (sway relative to the shaft < {study.clearance_m:g} m): "
         f"{listed(study.safe_floors)}",
         f"floors to avoid: {listed(study.floors_to_avoid)}",
+        _wind_text(study.wind),
         f"laboratory counterpart: shake the model at {lab['frequency_Hz']:.4g} Hz "
         f"(period {lab['period_s']:.4g} s, band {lab['band_Hz'][0]:.4g}-{lab['band_Hz'][1]:.4g}"
         f" Hz) with {lab['top_amplitude_m']:.4g} m at the band guide; clearance "
@@ -259,29 +325,45 @@ def format_sway(study: SwayStudy) -> str:
     return "\n".join(lines)
 
 
-def plot_sway(study: SwayStudy):
+def _wind_text(wind: dict) -> str:
+    f = wind["frequencies_Hz"]
+    zones = ", ".join(f"{a}-{b}" if a != b else f"{a}" for a, b in wind["zones_to_avoid"])
+    best = wind["park_floors"][:5]
+    return (
+        f"under wind (the building anywhere in {f[0]:.4g}-{f[-1]:.4g} Hz): park at floors "
+        f"{', '.join(map(str, best)) if best else 'none'}"
+        f"{' (best first, of ' + str(len(wind['park_floors'])) + ' safe)' if best else ''}; "
+        f"zones to avoid: {zones or 'none'}"
+    )
+
+
+def plot_sway(study: SwayStudy | dict):
     """(a) the resonance map, floors against the rope's frequencies with the building's
-    band; (b) the steady amplitude against floor with the clearance line."""
+    band; (b) the steady amplitude against floor with the clearance line. From a study or
+    its :meth:`SwayStudy.summary`."""
     import matplotlib.pyplot as plt
 
-    m = study.map
+    data = study.summary() if isinstance(study, SwayStudy) else study
+    rows = data["floors"]
+    floors = [r["floor"] for r in rows]
+    table = np.array([r["natural_frequencies_Hz"] for r in rows])
     fig, (a, b) = plt.subplots(1, 2, figsize=(11.0, 5.5), sharey=True)
-    for k in range(m.frequencies_Hz.shape[1]):
-        a.plot(m.frequencies_Hz[:, k], m.floors, ".-", ms=3, label=f"mode {k + 1}")
-    a.axvspan(*m.band_Hz, color="tab:red", alpha=0.2, label="building's band")
-    a.axvline(m.building_frequency_Hz, color="tab:red", lw=1)
+    for k in range(table.shape[1]):
+        a.plot(table[:, k], floors, ".-", ms=3, label=f"mode {k + 1}")
+    a.axvspan(*data["band_Hz"], color="tab:red", alpha=0.2, label="building's band")
+    a.axvline(data["building_frequency_Hz"], color="tab:red", lw=1)
     a.set_xscale("log")
     a.set_xlabel("natural frequency of the rope [Hz]")
     a.set_ylabel("floor of the car")
-    a.set_title(f"(a) resonance map, {study.target}")
+    a.set_title(f"(a) resonance map, {data['target']}")
     a.legend(fontsize=8)
-    floors = [r.floor for r in study.floors]
-    b.plot([r.steady_amplitude_m for r in study.floors], floors, ".-", label="|y| largest")
-    b.plot([r.relative_amplitude_m for r in study.floors], floors, ".-", label="relative to shaft")
-    b.axvline(study.clearance_m, color="k", ls="--", label=f"clearance {study.clearance_m:.3g} m")
+    b.plot([r["steady_amplitude_m"] for r in rows], floors, ".-", label="|y| largest")
+    b.plot([r["relative_amplitude_m"] for r in rows], floors, ".-", label="relative to shaft")
+    clearance = data["clearance_m"]
+    b.axvline(clearance, color="k", ls="--", label=f"clearance {clearance:.3g} m")
     b.set_xscale("log")
     b.set_xlabel("steady sway amplitude of the rope [m]")
-    b.set_title(f"(b) steady state, ζ = {study.damping_ratio:g}")
+    b.set_title(f"(b) steady state, ζ = {data['damping_ratio']:g}")
     b.legend(fontsize=8)
     for axis in (a, b):
         axis.grid(True, alpha=0.3)

@@ -39,21 +39,6 @@ __all__ = [
 ]
 
 SLOWER_SPEEDS = (0.75, 0.5)  # fractions of v_max of the slower ruckig runs
-_SHAPE_DEGREE = 24  # Chebyshev degree of φ on [0, 1]: exact for linear, < 1e-13 otherwise
-
-
-def _shape_expression(building: Building, height: ca.SX) -> ca.SX:
-    """φ(z/H) as a CasADi expression: the Chebyshev interpolant of the building's mode
-    shape (smooth on [0, 1])."""
-    s = np.cos(np.pi * (np.arange(_SHAPE_DEGREE + 1) + 0.5) / (_SHAPE_DEGREE + 1))
-    values = building.shape(building.height_m * (s + 1) / 2)
-    coef = np.polynomial.chebyshev.chebfit(s, values, _SHAPE_DEGREE)
-    x = 2 * height / building.height_m - 1
-    T, total = [1, x], coef[0] + coef[1] * x
-    for k in range(2, _SHAPE_DEGREE + 1):
-        T.append(2 * x * T[-1] - T[-2])
-        total = total + coef[k] * T[-1]
-    return total
 
 
 def sway_ends(
@@ -65,7 +50,7 @@ def sway_ends(
     omega = 2 * np.pi * float(sway.frequency_Hz[0])
     top = float(np.abs(sway.amplitude_m[0])) * ca.cos(omega * t + phase)
     z_top = building.machine_room_height_m
-    ratio = _shape_expression(building, z_top - motion(t)[0]) / float(building.shape(z_top))
+    ratio = building.shape_expression(z_top - motion(t)[0]) / float(building.shape(z_top))
     rows = []
     for u in (top, top * ratio):
         u_dot = ca.jacobian(u, t)
@@ -316,22 +301,23 @@ def format_trips(trips: TripStudy) -> str:
     return "\n".join(lines)
 
 
-def plot_trips(trips: TripStudy, axis=None):
+def plot_trips(trips: TripStudy | dict):
     """The envelope of the rope's largest displacement relative to the shaft against the
-    car's floor, one line a profile, the resonance band's floors shaded."""
+    car's floor, one line a profile, the resonance band's floors shaded; from a study or
+    its :meth:`TripStudy.summary`."""
     import matplotlib.pyplot as plt
 
-    fig = None
-    if axis is None:
-        fig, axis = plt.subplots(figsize=(7.5, 4.5))
-    for r in trips.trips:
-        axis.plot(r.floor, r.envelope_m, lw=1.2, label=f"{r.name} ({r.duration_s:.3g} s)")
-    if trips.resonant_floors:
-        f = trips.resonant_floors
+    data = trips.summary() if isinstance(trips, TripStudy) else trips
+    fig, axis = plt.subplots(figsize=(7.5, 4.5))
+    for r in data["trips"]:
+        label = f"{r['name']} ({r['duration_s']:.3g} s)"
+        axis.plot(r["floor"], r["envelope_m"], lw=1.2, label=label)
+    if data["resonant_floors"]:
+        f = data["resonant_floors"]
         axis.axvspan(f[0] - 0.5, f[-1] + 0.5, color="tab:red", alpha=0.15, label="f1 in the band")
     axis.set_xlabel("floor of the car")
     axis.set_ylabel("largest rope displacement relative to the shaft [m]")
-    axis.set_title(f"trips through resonance, worst sway phase, ζ = {trips.damping_ratio:g}")
+    axis.set_title(f"trips through resonance, worst sway phase, ζ = {data['damping_ratio']:g}")
     axis.grid(True, alpha=0.3)
     axis.legend(fontsize=8)
-    return fig if fig is not None else axis.figure
+    return fig

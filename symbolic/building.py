@@ -147,6 +147,20 @@ class Building(_Checked):
         """φ(z/H) of the first mode at heights z."""
         return MODE_SHAPES[self.mode_shape](np.asarray(height_m, dtype=float) / self.height_m)
 
+    def shape_expression(self, height: Any) -> Any:
+        """φ(z/H) as a CasADi expression of the height (or numbers): the Chebyshev
+        interpolant of degree 24 of the mode shape on [0, H] (exact for ``linear``, within
+        1e-13 for the others, all smooth)."""
+        degree = 24
+        s = np.cos(np.pi * (np.arange(degree + 1) + 0.5) / (degree + 1))
+        coef = np.polynomial.chebyshev.chebfit(s, self.shape(self.height_m * (s + 1) / 2), degree)
+        x = 2 * height / self.height_m - 1
+        T, total = [1, x], coef[0] + coef[1] * x
+        for k in range(2, degree + 1):
+            T.append(2 * x * T[-1] - T[-2])
+            total = total + coef[k] * T[-1]
+        return total
+
     def car_ratio(self, floor: Any) -> np.ndarray:
         """u_car / u_top = φ(z_car) / φ(z_top) at a floor."""
         return self.shape(self.floor_level_m(floor)) / self.shape(self.machine_room_height_m)

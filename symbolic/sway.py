@@ -145,6 +145,33 @@ class RopeSway:
             out[j] = np.linalg.solve(K - w**2 * eye + 1j * w * C, rhs)
         return out
 
+    def relative_functions(self, building: Building, length_m: float) -> np.ndarray:
+        """:attr:`grid_functions` with the building's own sway φ(z)/φ(z_top) taken off the
+        top end's row: (a_top, a_car, Q/√l) @ these is y − u_building along the rope."""
+        heights = building.machine_room_height_m - self.xi * float(length_m)
+        shape = building.shape(heights) / building.shape(building.machine_room_height_m)
+        out = self.grid_functions.copy()
+        out[0] -= shape
+        return out
+
+    def relative_amplitudes(
+        self,
+        building: Building,
+        floor: int,
+        frequency_Hz: np.ndarray,
+        top_m: float,
+        damping_ratio: float,
+    ) -> np.ndarray:
+        """The largest |y − u_building| along the rope at ``floor`` for each of the
+        harmonic sways ``top_m`` at ``frequency_Hz`` (one value a frequency) [m]."""
+        l = float(building.rope_length_m(floor))
+        ratio = float(building.car_ratio(floor))
+        f = np.atleast_1d(np.asarray(frequency_Hz, dtype=float))
+        top = np.full(f.size, top_m, dtype=complex)
+        Q = self.remainder(l, 2 * np.pi * f, top, ratio * top, damping_ratio)
+        coefficients = np.column_stack([top, ratio * top, Q / np.sqrt(l)])
+        return np.abs(coefficients @ self.relative_functions(building, l)).max(axis=1)
+
     @functools.cached_property
     def grid_functions(self) -> np.ndarray:
         """[h0; h1; ψ_1..ψ_n] on the grid (rows): y = (a_top, a_car, Q/√l) @ these."""
@@ -203,11 +230,9 @@ def floor_response(
     top = harmonics.amplitude_m
     omega = 2 * np.pi * harmonics.frequency_Hz
     Q = sway.remainder(l, omega, top, ratio * top, zeta)
-    heights = building.machine_room_height_m - sway.xi * l
-    shape = building.shape(heights) / building.shape(building.machine_room_height_m)
     coefficients = np.column_stack([top, ratio * top, Q / np.sqrt(l)])
     absolute = sway.grid_functions
-    relative = absolute - np.vstack([shape, np.zeros((absolute.shape[0] - 1, shape.size))])
+    relative = sway.relative_functions(building, l)
     if top.size == 1:  # |y| and |y − u_building| of the complex amplitude
         along = np.abs(coefficients @ absolute)[0]
         beside = np.abs(coefficients @ relative)[0]

@@ -1,0 +1,159 @@
+"""The building-sway section of the report: :func:`sway_account` computes everything the
+section shows as plain JSON data, :func:`sway_html` draws its figures and writes its HTML
+from that data alone (so a saved account can be rendered again)."""
+
+from __future__ import annotations
+
+import html
+from pathlib import Path
+from typing import Any
+
+from hoistcable.analysis.sway_study import (
+    DEFAULT_BAND,
+    DEFAULT_CLEARANCE_M,
+    DEFAULT_MODES,
+    plot_sway,
+    sway_study,
+)
+from hoistcable.analysis.sway_trips import SLOWER_SPEEDS, plot_trips, trip_study
+from hoistcable.symbolic.building import Building, load_building
+from hoistcable.symbolic.parameters import Case
+
+__all__ = ["sway_account", "sway_html"]
+
+
+def sway_account(
+    case: Case,
+    *,
+    building: Building | None = None,
+    building_period_s: float | None = None,
+    target: str = "prototype",
+    band: float = DEFAULT_BAND,
+    clearance_m: float = DEFAULT_CLEARANCE_M,
+    modes: int = DEFAULT_MODES,
+    basis: str = "layered",
+    trip: bool = True,
+    optimal: bool = False,
+    slower: tuple[float, ...] = SLOWER_SPEEDS,
+    intervals: int = 600,
+) -> dict[str, Any]:
+    """The resonance map, the steady state at every floor, the safe floors, the wind
+    recommendation and the laboratory counterpart (``study``, as ``hoistcable sway
+    --json``) and, with ``trip``, the trips through the resonance band (``trips``, as
+    ``--trip``; ``optimal`` adds the optimal profile, an IPOPT solve). ``building``
+    defaults to the built-in one; ``building_period_s`` overrides its period."""
+    here = (building or load_building()).with_options(period_s=building_period_s)
+    study = sway_study(
+        case,
+        here,
+        target=target,
+        band=band,
+        clearance_m=clearance_m,
+        modes=modes,
+        basis=basis,
+    )
+    trips = None
+    if trip:
+        trips = trip_study(case, study, optimal=optimal, slower=slower, intervals=intervals)
+    return {
+        "study": study.summary(),
+        "trips": None if trips is None else trips.summary(),
+    }
+
+
+def _cell(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return html.escape(str(value))
+
+
+def _table(header: list[str], rows: list[list[Any]]) -> str:
+    head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
+    body = "".join("<tr>" + "".join(f"<td>{_cell(v)}</td>" for v in row) + "</tr>" for row in rows)
+    return f'<table class="sway"><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>'
+
+
+def _floors(floors: list[int]) -> str:
+    return html.escape(", ".join(map(str, floors))) if floors else "none"
+
+
+def sway_html(data: dict[str, Any], figure_dir: str | Path, *, force: bool = False) -> str:
+    """The section's HTML from :func:`sway_account`'s ``data``; the figures go to
+    ``figure_dir`` (``sway_map.png``, ``sway_trips.png``) and are linked as
+    ``<figure_dir's name>/...``, for a page in figure_dir's parent."""
+    from hoistcable.analysis.plots import save_figure
+
+    folder = Path(figure_dir)
+    s = data["study"]
+    save_figure(plot_sway(s), folder / "sway_map.png", force=force)
+    lo, hi = s["band_Hz"]
+    parts = [
+        f"<p>Building {s['building_frequency_Hz']:.4g} Hz (period {s['building_period_s']:.4g}"
+        f" s, band {lo:.4g}-{hi:.4g} Hz), {html.escape(s['mode_shape'])} first mode, "
+        f"{s['top_amplitude_m']:.4g} m at the machine room, rope damping ζ = "
+        f"{s['damping_ratio']:g}, {html.escape(s['target'])}, n = {s['modes']} "
+        f"{html.escape(s['basis'])}.</p>",
+        f'<img src="{html.escape(folder.name)}/sway_map.png" alt="resonance map and steady '
+        'state against floor">',
+    ]
+    rows = [
+        [
+            r["floor"],
+            r["rope_length_m"],
+            *r["natural_frequencies_Hz"][:3],
+            r["steady_amplitude_m"],
+            r["relative_amplitude_m"],
+            r["amplification"],
+        ]
+        for r in s["floors"]
+    ]
+    parts.append(
+        _table(
+            ["floor", "l [m]", "f1 [Hz]", "f2 [Hz]", "f3 [Hz]", "|y| [m]", "rel. [m]", "ampl."],
+            rows,
+        )
+    )
+    wind = s["wind"]
+    zones = ", ".join(f"{a}-{b}" if a != b else f"{a}" for a, b in wind["zones_to_avoid"])
+    parts.append(
+        f"<p>Resonant floors (a rope mode within the band): {_floors(s['resonant_floors'])}. "
+        f"Safe parking floors (sway relative to the shaft below {s['clearance_m']:.3g} m): "
+        f"{_floors(s['safe_floors'])}; floors to avoid: {_floors(s['floors_to_avoid'])}. "
+        f"Under wind (the building anywhere in its band): park at "
+        f"{_floors(wind['park_floors'][:5])} (best first); zones to avoid: "
+        f"{html.escape(zones) or 'none'}.</p>"
+    )
+    lab = s["lab_counterpart"]
+    parts.append(
+        f"<p>Laboratory counterpart: shake the model at {lab['frequency_Hz']:.4g} Hz with "
+        f"{lab['top_amplitude_m']:.4g} m at the band guide (clearance {lab['clearance_m']:.4g}"
+        " m).</p>"
+    )
+    t = data.get("trips")
+    if t:
+        save_figure(plot_trips(t), folder / "sway_trips.png", force=force)
+        parts.append(
+            f'<img src="{html.escape(folder.name)}/sway_trips.png" alt="trips through resonance">'
+        )
+        parts.append(
+            _table(
+                ["profile", "T [s]", "v [m/s]", "peak rel. [m]", "at floor", "E arrival [J]"],
+                [
+                    [
+                        r["name"],
+                        r["duration_s"],
+                        r["peak_velocity_m_s"],
+                        r["peak_relative_displacement_m"],
+                        r["peak_floor"],
+                        r["arrival_energy_J"],
+                    ]
+                    for r in t["trips"]
+                ],
+            )
+        )
+        parts.append(
+            f"<p>Worst over the sway's phase, departing with the rope in its parked steady "
+            f"state. Least peak displacement: {html.escape(t['least_peak'])}; least energy "
+            f"at arrival: {html.escape(t['least_arrival_energy'])}.</p>"
+        )
+    return "\n".join(parts)
