@@ -371,10 +371,17 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
         result = optimize_structured(system, **common)
     else:
         comfort = Comfort(args.cruise_peak_to_peak, args.jerk_variation) if args.comfort else None
+        sway = None
+        if args.objective == "sway-energy":  # the case's [building], carried to the target
+            from hoistcable.planning.sway_objective import sway_load_for
+            from hoistcable.symbolic.building import load_building
+
+            sway = sway_load_for(case, load_building(args.config), args.target)
         result = optimize_profile(
             system,
             continuous_jerk=args.continuous_jerk,
             comfort=comfort,
+            sway=sway,
             **common,
         )
     check = verify_optimal(result, system, modes=args.check_modes)

@@ -59,7 +59,7 @@ __all__ = [
     "verify_optimal",
 ]
 
-OBJECTIVES = ("final-energy", "integral", "min-time", "robust")
+OBJECTIVES = ("final-energy", "integral", "min-time", "robust", "sway-energy")
 VELOCITY_MARGIN = 1e-3  # the sampled |v| bound lies this fraction below v_max (see below)
 
 
@@ -272,6 +272,7 @@ def optimize_profile(
     print_level: int = 0,
     robust_metrics: bool = False,
     comfort: Comfort | None = None,
+    sway: Any | None = None,
 ) -> OptimalResult:
     """A rest-to-rest profile over the system's travel that minimises ``objective``:
 
@@ -282,6 +283,9 @@ def optimize_profile(
                       the cable, for T: a smooth stand-in for the worst case λ_max, which
                       IPOPT cannot take (it is not differentiable where eigenvalues
                       cross); the worst case is reported beside it.
+    ``sway-energy``   the largest whole-field energy at arrival over the phases of the
+                      building's harmonic sway ``sway`` (a
+                      :class:`planning.sway_objective.SwayLoad`), for T.
 
     under |v| ≤ v_max, |a| ≤ a_max (the system's) and |j| ≤ ``max_jerk_m_s3`` (default:
     the quintic's peak jerk, so the quintic is feasible). With ``continuous_jerk`` the
@@ -407,7 +411,21 @@ def optimize_profile(
             "jerk_variation_bound_m_s3": extra.jerk_variation_bound_m_s3,
             "cruise_window_s": [cruise[0] * T_ref / N, cruise[-1] * T_ref / N],
         }
-    nlp = {"x": x, "f": cost, "g": ca.vertcat(*g)}
+    nlp_cost = cost
+    if objective == "sway-energy":  # epigraph τ ≥ E(φ_k) over the sway's phases
+        from hoistcable.planning.sway_objective import sway_epigraph
+
+        if sway is None:
+            raise ProfileError("objective 'sway-energy' needs sway (a SwayLoad)")
+        epigraph = sway_epigraph(model, sway, U, T, M, order, _taylor)
+        extra = cost - final  # the comfort weight's term, if any
+        worst = ca.mmax(ca.vertcat(*epigraph.energies))
+        start_tau = float(ca.Function("worst", [core], [worst])(start[: core.numel()]))
+        x = ca.vertcat(x, epigraph.variable)
+        g, lbg, ubg = g + epigraph.g, lbg + epigraph.lbg, ubg + epigraph.ubg
+        lbx, ubx, start = [*lbx, 0.0], [*ubx, math.inf], [*start, start_tau]
+        cost, nlp_cost = worst + extra, epigraph.variable + extra
+    nlp = {"x": x, "f": nlp_cost, "g": ca.vertcat(*g)}
     solver = ca.nlpsol("optimal_profile", "ipopt", nlp, _ipopt_options(max_iter, print_level))
     evaluate = ca.Function("evaluate", [core], [final, cost])
     build = time.perf_counter() - started

@@ -43,7 +43,7 @@ from hoistcable.planning.optimal import (
     _substeps,
     _taylor,
 )
-from hoistcable.planning.profile import PiecewiseProfile
+from hoistcable.planning.profile import PiecewiseProfile, ProfileError
 from hoistcable.planning.quintic import quintic_for
 from hoistcable.symbolic.cable import CableModel
 from hoistcable.symbolic.parameters import System
@@ -127,6 +127,8 @@ def optimize_structured(
     :func:`planning.optimal.optimize_profile`), under |v| ≤ v_max, |a| ≤ a_max and |j| ≤
     ``max_jerk_m_s3`` (default the quintic's peak jerk). ``intervals`` sets the length of
     the pieces the cable is advanced over, T/intervals."""
+    if objective == "sway-energy":
+        raise ProfileError("objective 'sway-energy' is planned by optimize_profile only")
     e = system.elevator
     quintic = quintic_for(e)
     T_ref, j_max, energy_max_J = _checked_inputs(

@@ -1,0 +1,70 @@
+"""The sway-energy objective of optimize: the NLP's energies at arrival under sway against
+an independent simulation, and its checks."""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from hoistcable.analysis.sway_trips import _steady_start, sway_ends
+from hoistcable.planning.motion import car_motion
+from hoistcable.planning.optimal import _profile_from_controls, _substeps, _taylor
+from hoistcable.planning.profile import ProfileError
+from hoistcable.planning.structured import optimize_structured
+from hoistcable.planning.sway_objective import SwayLoad, sway_epigraph
+from hoistcable.symbolic import ParameterError, paper_case
+from hoistcable.symbolic.building import Harmonics, load_building
+from hoistcable.symbolic.cable import CableModel
+from hoistcable.symbolic.simulation import simulate
+from hoistcable.symbolic.sway import RopeSway
+
+CASE = paper_case()
+BUILDING = load_building().with_options(period_s=2.5)
+
+
+def test_nlp_energies_under_sway_are_the_simulators():
+    # a rest-to-rest jerk sequence on the NLP's grid (±J pulses, 150 m in 40 s); the NLP's
+    # worst-phase energies at arrival (Gauss steps at its substeps, the phases combined by
+    # superposition) against CVODES (rtol 1e-10) run at each phase from its own parked
+    # steady state: measured within 4e-5; tolerance 2e-4
+    system = CASE.prototype
+    load = SwayLoad(BUILDING, damping_ratio=0.02, phases=4)
+    N, T = 40, 40.0
+    u = np.zeros(N)
+    u[[0, -1]], u[[1, -2]] = 1.0, -1.0
+    u *= system.elevator.travel_m / _profile_from_controls(u, T, 3, {}).end_position_m
+    profile = _profile_from_controls(u, T, 3, {})
+    model = CableModel(system, 8, "clamped")
+    U = ca.MX.sym("U", N)
+    epigraph = sway_epigraph(model, load, U, T, _substeps(model, T / N), 3, _taylor)
+    energies = np.asarray(ca.Function("E", [U], [ca.vertcat(*epigraph.energies)])(u)).ravel()
+    damped = CableModel(system, 8, "clamped", damping_ratio=0.02)
+    motion = car_motion(profile, system.elevator.initial_length_m)
+    sway = Harmonics([BUILDING.frequency_Hz], [BUILDING.top_amplitude_m])
+    omega = 2 * np.pi * BUILDING.frequency_Hz
+    for k in (0, 1):  # phases 0 and π/2 (2 and 3 are their negatives: the same energy)
+        phase = 2 * np.pi * k / 4
+        a = BUILDING.top_amplitude_m * np.exp(1j * phase)  # the car at floor 1 stands still
+        shape, velocity = _steady_start(RopeSway(damped), 171.0, omega, a, 0 * a, 0.02)
+        run = simulate(
+            damped,
+            motion,
+            profile.end_time_s,
+            intervals=200,
+            initial_displacement=shape,
+            initial_velocity=velocity,
+            ends=sway_ends(BUILDING, motion, sway, phase),
+            rtol=1e-10,
+        )
+        assert energies[k] == pytest.approx(run.energy_J[-1], rel=2e-4)
+    np.testing.assert_allclose(energies[2:], energies[:2], rtol=1e-12)
+
+
+def test_sway_objective_inputs_are_checked():
+    with pytest.raises(ParameterError, match="damping"):
+        SwayLoad(BUILDING, damping_ratio=0.0)
+    with pytest.raises(ParameterError, match="phases"):
+        SwayLoad(BUILDING, phases=1)
+    with pytest.raises(ProfileError, match="optimize_profile only"):
+        optimize_structured(CASE.prototype, objective="sway-energy")
