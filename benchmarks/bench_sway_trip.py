@@ -2,9 +2,10 @@
 layered basis, Gauss method): the sheave end sways harmonically at the building's first
 period T = 0.025 H (H = l0, the machine room at the top of the rope) with a linear mode
 shape, so the car end moves by u_top (1 − l/H). Wall time of the integration after the
-one-time build, best of three.
+one-time build, best of three. ``--damping ZETA`` runs both with the modal damping of the
+cable model (the damped Gauss step).
 
-    .venv/bin/python benchmarks/bench_sway_trip.py [--modes 22] [--amplitude 0.1]
+    .venv/bin/python benchmarks/bench_sway_trip.py [--modes 22] [--amplitude 0.1] [--damping 0]
 """
 
 from __future__ import annotations
@@ -50,6 +51,7 @@ def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--modes", type=int, default=22)
     parser.add_argument("--amplitude", type=float, default=0.1)
+    parser.add_argument("--damping", type=float, default=0.0)
     args = parser.parse_args()
     case = paper_case()
     system = case.prototype
@@ -57,13 +59,15 @@ def main() -> None:
     profile = named_profile(case, "quintic", "prototype")
     motion = car_motion(profile, e.initial_length_m)
     ends = sway(motion, e.initial_length_m, args.amplitude)
-    model = CableModel(system, args.modes, "layered")
+    model = CableModel(system, args.modes, "layered", damping_ratio=args.damping)
     end = profile.end_time_s
     simulate(model, motion, end, intervals=10)
     simulate(model, motion, end, intervals=10, ends=ends)
     plain_s, plain = best(lambda: simulate(model, motion, end))
     sway_s, swayed = best(lambda: simulate(model, motion, end, ends=ends))
-    print(f"machine: {platform.machine()}, Python {platform.python_version()}")
+    print(
+        f"machine: {platform.machine()}, Python {platform.python_version()}, ζ = {args.damping:g}"
+    )
     print(
         f"without sway: {plain_s:.3f} s (integration {plain.stats['wall_time_s']:.3f} s), "
         f"peak particle displacement {np.max(np.abs(plain.particle_displacement_m)):.4f} m"
