@@ -81,3 +81,18 @@ def test_trip_profiles_and_bad_sway():
     two = Harmonics([0.2, 0.4], [0.05, 0.01], period_s=5.0)
     with pytest.raises(ParameterError, match="harmonic sway"):
         trip_under_sway(MODEL, BUILDING, reference, two, name="x")
+
+
+def test_cli_trip_refusals(tmp_path, capsys):
+    from hoistcable.analysis.cli import main
+
+    t = np.arange(0, 400, 0.1)
+    record = tmp_path / "r.csv"
+    u = 0.05 * np.sin(0.5 * np.pi * t) + 0.02 * np.sin(np.pi * t)  # two harmonics
+    rows = "\n".join(f"{float(a)!r},{float(b)!r}" for a, b in zip(t, u, strict=True))
+    record.write_text("time_s,displacement_m\n" + rows)
+    assert main(["sway", "--trip", "--no-optimal", "--modes", "8", "--record", str(record)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("hoistcable: error: --trip") and "harmonic sway" in err
+    assert main(["sway", "--trip-plot", str(tmp_path / "t.png")]) == 2
+    assert "give --trip too" in capsys.readouterr().err
