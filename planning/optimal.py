@@ -283,7 +283,7 @@ def optimize_profile(
                       the cable, for T: a smooth stand-in for the worst case λ_max, which
                       IPOPT cannot take (it is not differentiable where eigenvalues
                       cross); the worst case is reported beside it.
-    ``sway-energy``   the largest whole-field energy at arrival over the phases of the
+    ``sway-energy``   the largest whole-field energy at arrival over every phase of the
                       building's harmonic sway ``sway`` (a
                       :class:`planning.sway_objective.SwayLoad`), for T.
 
@@ -412,14 +412,14 @@ def optimize_profile(
             "cruise_window_s": [cruise[0] * T_ref / N, cruise[-1] * T_ref / N],
         }
     nlp_cost = cost
-    if objective == "sway-energy":  # epigraph τ ≥ E(φ_k) over the sway's phases
+    if objective == "sway-energy":  # epigraph τ ≥ the worst energy over the sway's phase
         from hoistcable.planning.sway_objective import sway_epigraph
 
         if sway is None:
             raise ProfileError("objective 'sway-energy' needs sway (a SwayLoad)")
         epigraph = sway_epigraph(model, sway, U, T, M, order, _taylor)
         extra = cost - final  # the comfort weight's term, if any
-        worst = ca.mmax(ca.vertcat(*epigraph.energies))
+        worst = epigraph.worst
         start_tau = float(ca.Function("worst", [core], [worst])(start[: core.numel()]))
         x = ca.vertcat(x, epigraph.variable)
         g, lbg, ubg = g + epigraph.g, lbg + epigraph.lbg, ubg + epigraph.ubg

@@ -8,9 +8,11 @@ steps with the moving ends (:meth:`CableModel.gauss_step_with_ends`), for the sw
 and sin parts; by linearity, the state at arrival of phase φ is cos φ x_c − sin φ x_s.
 The energy at arrival is the whole field's (shift and remainder, at rest at l_end:
 E = ½ zᵀ W z, z = (q, q̇, ends), W by polarisation of
-:func:`symbolic.simulation.whole_field_energy`). The objective is the largest over
-``phases`` equally spaced phases, through an epigraph variable τ ≥ E(φ_k) so that IPOPT
-sees smooth constraints.
+:func:`symbolic.simulation.whole_field_energy`). With z_φ = cos φ z_c − sin φ z_s it is
+E(φ) = vᵀ M v, v = (cos φ, −sin φ), M = [[E_c, B], [B, E_s]], E_c = ½ z_cᵀ W z_c,
+E_s = ½ z_sᵀ W z_s, B = ½ z_cᵀ W z_s: the worst over every phase is λ_max(M). The objective
+is that worst, through an epigraph variable τ with τ ≥ E_c, τ ≥ E_s and
+(τ − E_c)(τ − E_s) ≥ B² (together τ ≥ λ_max(M), smooth constraints for IPOPT).
 """
 
 from __future__ import annotations
@@ -36,13 +38,13 @@ __all__ = ["SwayEpigraph", "SwayLoad", "sway_epigraph", "sway_load_for"]
 class SwayLoad:
     """A harmonic sway of ``building`` at ``frequency_Hz`` with ``amplitude_m`` at the
     machine room (defaults: the building's first mode and top amplitude), damped in the
-    rope by ``damping_ratio`` (default the building's), worst over ``phases``."""
+    rope by ``damping_ratio`` (default the building's); the objective is the worst over
+    every phase of the sway."""
 
     building: Building
     frequency_Hz: float | None = None
     amplitude_m: float | None = None
     damping_ratio: float | None = None
-    phases: int = 4
 
     def __post_init__(self) -> None:
         b = self.building
@@ -65,8 +67,6 @@ class SwayLoad:
                 "must be in (0, 1): a parked rope "
                 "under harmonic sway needs damping for a steady state",
             )
-        if not (isinstance(self.phases, int) and self.phases >= 2):
-            raise ParameterError("sway.phases", self.phases, "must be a whole number >= 2")
 
     @property
     def omega_rad_s(self) -> float:
@@ -75,10 +75,12 @@ class SwayLoad:
 
 @dataclass(frozen=True)
 class SwayEpigraph:
-    """τ ≥ E(φ_k): the variable, its bounds and start, the constraints and the energies."""
+    """τ ≥ λ_max(M): the variable, the constraints, the energies at the phases 0 and π/2
+    (E_c, E_s) and the worst over every phase, as expressions of the controls."""
 
     variable: ca.MX
-    energies: list  # E(φ_k) as expressions of the controls
+    energies: list  # [E_c, E_s]
+    worst: ca.MX
     g: list
     lbg: list[float]
     ubg: list[float]
@@ -205,14 +207,13 @@ def sway_epigraph(
     at_rest = ca.DM([e.final_length_m, 0.0, 0.0])
     ends_c, ends_s = (_ends(load, ratio, T, at_rest, part) for part in "cs")
     W = ca.DM(_energy_weights(damped, e.final_length_m))
+    z_c, z_s = ca.vertcat(x_c, ends_c), ca.vertcat(x_s, ends_s)
+    E_c, E_s = 0.5 * ca.dot(z_c, ca.mtimes(W, z_c)), 0.5 * ca.dot(z_s, ca.mtimes(W, z_s))
+    B = 0.5 * ca.dot(z_c, ca.mtimes(W, z_s))
+    worst = 0.5 * (E_c + E_s) + ca.sqrt(0.25 * (E_c - E_s) ** 2 + B**2)
     tau = ca.MX.sym("tau")
-    energies, g = [], []
-    for k in range(load.phases):
-        c, s = math.cos(2 * math.pi * k / load.phases), math.sin(2 * math.pi * k / load.phases)
-        z = ca.vertcat(c * x_c - s * x_s, c * ends_c - s * ends_s)
-        energies.append(0.5 * ca.dot(z, ca.mtimes(W, z)))
-        g.append(tau - energies[-1])
-    return SwayEpigraph(tau, energies, g, [0.0] * len(g), [math.inf] * len(g))
+    g = [tau - E_c, tau - E_s, (tau - E_c) * (tau - E_s) - B**2]
+    return SwayEpigraph(tau, [E_c, E_s], worst, g, [0.0] * 3, [math.inf] * 3)
 
 
 def sway_load_for(case: Any, building: Building, target: str) -> SwayLoad:

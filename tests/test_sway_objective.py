@@ -29,7 +29,7 @@ def test_nlp_energies_under_sway_are_the_simulators():
     # superposition) against CVODES (rtol 1e-10) run at each phase from its own parked
     # steady state: measured within 4e-5; tolerance 2e-4
     system = CASE.prototype
-    load = SwayLoad(BUILDING, damping_ratio=0.02, phases=4)
+    load = SwayLoad(BUILDING, damping_ratio=0.02)
     N, T = 40, 40.0
     u = np.zeros(N)
     u[[0, -1]], u[[1, -2]] = 1.0, -1.0
@@ -38,13 +38,14 @@ def test_nlp_energies_under_sway_are_the_simulators():
     model = CableModel(system, 8, "clamped")
     U = ca.MX.sym("U", N)
     epigraph = sway_epigraph(model, load, U, T, _substeps(model, T / N), 3, _taylor)
-    energies = np.asarray(ca.Function("E", [U], [ca.vertcat(*epigraph.energies)])(u)).ravel()
+    at_u = ca.Function("E", [U], [ca.vertcat(*epigraph.energies, epigraph.worst)])
+    energies = np.asarray(at_u(u)).ravel()
     damped = CableModel(system, 8, "clamped", damping_ratio=0.02)
     motion = car_motion(profile, system.elevator.initial_length_m)
     sway = Harmonics([BUILDING.frequency_Hz], [BUILDING.top_amplitude_m])
     omega = 2 * np.pi * BUILDING.frequency_Hz
-    for k in (0, 1):  # phases 0 and π/2 (2 and 3 are their negatives: the same energy)
-        phase = 2 * np.pi * k / 4
+    arrival = []
+    for phase in (0.0, np.pi / 2, np.pi / 4):
         a = BUILDING.top_amplitude_m * np.exp(1j * phase)  # the car at floor 1 stands still
         shape, velocity = _steady_start(RopeSway(damped), 171.0, omega, a, 0 * a, 0.02)
         run = simulate(
@@ -57,14 +58,14 @@ def test_nlp_energies_under_sway_are_the_simulators():
             ends=sway_ends(BUILDING, motion, sway, phase),
             rtol=1e-10,
         )
-        assert energies[k] == pytest.approx(run.energy_J[-1], rel=2e-4)
-    np.testing.assert_allclose(energies[2:], energies[:2], rtol=1e-12)
+        arrival.append(run.energy_J[-1])
+    assert energies[:2] == pytest.approx(arrival[:2], rel=2e-4)
+    # the worst over every phase bounds the run at φ = π/4 and is at least both ends
+    assert max(arrival) <= energies[2] * (1 + 2e-4) and energies[2] >= max(energies[:2])
 
 
 def test_sway_objective_inputs_are_checked():
     with pytest.raises(ParameterError, match="damping"):
         SwayLoad(BUILDING, damping_ratio=0.0)
-    with pytest.raises(ParameterError, match="phases"):
-        SwayLoad(BUILDING, phases=1)
     with pytest.raises(ProfileError, match="optimize_profile only"):
         optimize_structured(CASE.prototype, objective="sway-energy")
