@@ -65,7 +65,7 @@ __all__ = [
     "verify_optimal",
 ]
 
-OBJECTIVES = ("final-energy", "integral", "min-time", "robust")
+OBJECTIVES = ("final-energy", "integral", "min-time", "robust", "sway-energy")
 VELOCITY_MARGIN = 1e-3  # the sampled |v| bound lies this fraction below v_max (see below)
 
 
@@ -422,6 +422,7 @@ def optimize_profile(
     initial_state: MeasuredState | None = None,
     warm_start: str = "quintic",
     companion: Companion | None = None,
+    sway: Any | None = None,
 ) -> OptimalResult:
     """A rest-to-rest profile over the system's travel that minimises ``objective``:
 
@@ -432,6 +433,9 @@ def optimize_profile(
                       the cable, for T: a smooth stand-in for the worst case λ_max, which
                       IPOPT cannot take (it is not differentiable where eigenvalues
                       cross); the worst case is reported beside it.
+    ``sway-energy``   the largest whole-field energy at arrival over every phase of the
+                      building's harmonic sway ``sway`` (a
+                      :class:`planning.sway_objective.SwayLoad`), for T.
 
     under |v| ≤ v_max, |a| ≤ a_max (the system's) and |j| ≤ ``max_jerk_m_s3`` (default:
     the quintic's peak jerk, so the quintic is feasible). With ``continuous_jerk`` the
@@ -493,8 +497,13 @@ def optimize_profile(
         "print_level": print_level,
         "N": N,
         "companion": companion,
+        "sway": sway,
     }
-    key = (model.key(), *(v for k, v in setup.items() if k not in ("system", "quintic", "model")))
+    key = (
+        model.key(),
+        *(v for k, v in setup.items() if k not in ("system", "quintic", "model", "sway")),
+        repr(sway),
+    )
     problem = _PROBLEMS.get(key)
     reused = problem is not None
     if problem is None:
@@ -527,6 +536,7 @@ def _build_problem(
     print_level: int,
     N: int,
     companion: Companion | None,
+    sway: Any | None,
 ) -> _Problem:
     """The NLP of :func:`optimize_profile` with the cable's initial state as its parameter."""
     e, n = system.elevator, model.n
@@ -636,7 +646,21 @@ def _build_problem(
             "jerk_variation_bound_m_s3": extra.jerk_variation_bound_m_s3,
             "cruise_window_s": [cruise[0] * T_ref / N, cruise[-1] * T_ref / N],
         }
-    nlp = {"x": x, "f": cost, "g": ca.vertcat(*g), "p": cable0}
+    nlp_cost = cost
+    if objective == "sway-energy":  # epigraph τ ≥ the worst energy over the sway's phase
+        from hoistcable.planning.sway_objective import sway_epigraph
+
+        if sway is None:
+            raise ProfileError("objective 'sway-energy' needs sway (a SwayLoad)")
+        epigraph = sway_epigraph(model, sway, U, T, M, order, _taylor)
+        extra = cost - final  # the comfort weight's term, if any
+        worst = epigraph.worst
+        start_tau = float(ca.Function("worst", [core], [worst])(start[: core.numel()]))
+        x = ca.vertcat(x, epigraph.variable)
+        g, lbg, ubg = g + epigraph.g, lbg + epigraph.lbg, ubg + epigraph.ubg
+        lbx, ubx, start = [*lbx, 0.0], [*ubx, math.inf], [*start, start_tau]
+        cost, nlp_cost = worst + extra, epigraph.variable + extra
+    nlp = {"x": x, "f": nlp_cost, "g": ca.vertcat(*g), "p": cable0}
     options = _ipopt_options(max_iter, print_level)
     solver = ca.nlpsol("optimal_profile", "ipopt", nlp, options)
     evaluate = ca.Function("evaluate", [core, cable0], [final, cost])

@@ -36,6 +36,7 @@ __all__ = [
     "initial_modal_state",
     "quartic_disturbance",
     "simulate",
+    "whole_field_energy",
 ]
 
 Shape = Callable[[np.ndarray], np.ndarray]
@@ -142,7 +143,7 @@ def _shift_field(
     return value, local, material
 
 
-def _whole_field_energy(
+def whole_field_energy(
     model: CableModel,
     states: np.ndarray,
     motion_grid: np.ndarray,
@@ -186,6 +187,8 @@ def _integrate_cvodes(
     n, system = model.n, model.system
     if ends is not None:
         backend = "with-ends"
+    if backend == "native" and model.damping_ratio:
+        backend = "mx"  # the C kernel holds the undamped Eq. (58) only
     t = ca.MX.sym("t")
     x = ca.MX.sym("x", 2 * n)
     l, l_dot, l_ddot = motion(t)
@@ -283,6 +286,33 @@ def _trip(
     return np.hstack(columns)
 
 
+def _step_of_coefficients(
+    model: CableModel,
+    stage_motion: np.ndarray,
+    stage_times: np.ndarray,
+    ends: ca.Function | None,
+) -> tuple[ca.Function, list[np.ndarray]]:
+    """The Gauss step of every model of n (:func:`gauss_step_of_coefficients`) bound to this
+    model's matrices, and its inputs at every Gauss point as numbers: the coefficients (and
+    the ends' force)."""
+    per_step = [model.coefficients_on(stage_motion)]
+    if ends is not None:
+        m, e = ca.MX.sym("motion", 3), ca.MX.sym("ends", len(END_INPUTS))
+        force = ca.Function("end_force", [m, e], [model.end_force(m, e)])
+        end_stages = _ends_on_grid(ends, stage_times)
+        per_step.append(np.asarray(force.map(stage_times.size)(stage_motion, end_stages)))
+    generic = gauss_step_of_coefficients(model.n, ends is not None, GAUSS_LINEAR_SOLVER)
+    # the matrices as a constant of the calling graph: an input of the mapaccum would be
+    # copied for every step (7 times slower at n = 10)
+    x, h_in = ca.MX.sym("x", 2 * model.n), ca.MX.sym("h")
+    inputs = [ca.MX.sym(f"u{k}", u.shape[0], 2) for k, u in enumerate(per_step)]
+    matrices = ca.DM(model.coefficient_matrices)
+    step = ca.Function(
+        "gauss_step_of_model", [x, *inputs, h_in], [generic(x, *inputs, matrices, h_in)]
+    )
+    return step, per_step
+
+
 def _integrate_gauss(
     model: CableModel,
     motion: ca.Function,
@@ -309,8 +339,22 @@ def _integrate_gauss(
     stage_times = np.empty(2 * steps)
     stage_times[0::2], stage_times[1::2] = starts + (0.5 - r) * h, starts + (0.5 + r) * h
     stage_motion = np.vstack(_motion_on_grid(motion, stage_times))
-    # the coefficients (and the ends' force) at every Gauss point as numbers: the compiled
-    # step takes them and the model's matrices as inputs, one library for every model of n
+    if model.damping_ratio:  # the damped step is the model's own: its C(l) is a fit in l
+        step = model.gauss_step if ends is None else model.gauss_step_with_ends
+        per_step = [stage_motion]
+        if ends is not None:
+            per_step.append(_ends_on_grid(ends, stage_times))
+    else:
+        step, per_step = _step_of_coefficients(model, stage_motion, stage_times, ends)
+    started = time.perf_counter()
+    trip = _trip(step, x0, per_step, [h], substeps, grid.size - 1)
+    states = np.hstack([x0[:, None], trip])
+    wall = time.perf_counter() - started
+    if not np.all(np.isfinite(states)):
+        raise SimulationError(f"the {model.name} solution is not finite")
+    return states, {"nsteps": steps, "step_s": h, "wall_time_s": wall}
+    # the coefficients (and the ends' force) at every Gauss point as numbers: the step
+    # takes them and the model's matrices as inputs, one function for every model of n
     per_step = [model.coefficients_on(stage_motion)]
     if ends is not None:
         m, e = ca.MX.sym("motion", 3), ca.MX.sym("ends", len(END_INPUTS))
@@ -450,7 +494,7 @@ def simulate(
     if end_grid is None:
         energy = np.asarray(model.energy.map(grid.size)(states, motion_grid)).ravel()
     else:
-        energy = _whole_field_energy(model, states, motion_grid, end_grid, T0a_grid)
+        energy = whole_field_energy(model, states, motion_grid, end_grid, T0a_grid)
     q, qd = states[:n].T, states[n:].T
     d = system.disturbance.particle_offset_m
     xi_p = 1.0 - d / l_grid

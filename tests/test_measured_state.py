@@ -186,7 +186,9 @@ def test_bad_files_give_one_line_and_status_2(name, tmp_path, capsys):
     text, expected = BAD_FILES[name]
     path = tmp_path / "state.csv"
     path.write_text(text)
-    assert main(["optimize", "--modes", "4", "--initial-state", str(path)]) == 2
+    assert (
+        main(["optimize", "--basis", "clamped", "--modes", "4", "--initial-state", str(path)]) == 2
+    )
     err = capsys.readouterr().err.strip()
     assert err.startswith("hoistcable: error: --initial-state") and "\n" not in err
     assert expected in err
@@ -196,7 +198,19 @@ def test_more_modes_than_points_gives_one_line(tmp_path, capsys):
     path = tmp_path / "state.csv"
     path.write_text("x_m,y_m\n40,0.01\n90,0.02\n")
     assert (
-        main(["optimize", "--modes", "4", "--initial-state", str(path), "--estimate-modes", "3"])
+        main(
+            [
+                "optimize",
+                "--basis",
+                "clamped",
+                "--modes",
+                "4",
+                "--initial-state",
+                str(path),
+                "--estimate-modes",
+                "3",
+            ]
+        )
         == 2
     )
     err = capsys.readouterr().err.strip()
