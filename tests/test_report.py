@@ -47,6 +47,7 @@ SECTIONS = [
     "reproduction",
     "convergence",
     "basis-convergence",
+    "sway",
     "shaping",
     "export",
 ]
@@ -148,7 +149,8 @@ def test_every_section_is_present(report):
 
 def test_images_exist_and_are_png(report):
     folder, page, _ = report
-    assert len(page.images) == 5 + PROFILES  # Fig. 3, 4, 5, the front, shaping, Fig. 6 each
+    # Fig. 3, 4, 5, the front, shaping, the sway map and trips, Fig. 6 of each profile
+    assert len(page.images) == 7 + PROFILES
     for src in page.images:
         data = (folder / src).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n", src
@@ -272,7 +274,7 @@ def test_report_numbers_are_the_commands(report):
     # the same inputs through the individual commands give the page's numbers: Fig. 6 of
     # the quintic (compare) to CVODES's reproducibility, the frequencies (frequencies) exactly
     _, _, summary = report
-    compare = _cli_json("compare", "--modes", "6", "--intervals", "100")
+    compare = _cli_json("compare", "--basis", "clamped", "--modes", "6", "--intervals", "100")
     quintic = summary["responses"]["quintic (Table 5)"]
     for key in ("energy_error_percent", "prototype_energy_end_J", "predicted_energy_end_J"):
         assert quintic[key] == pytest.approx(compare[key], rel=1e-9), key
