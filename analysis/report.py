@@ -32,14 +32,16 @@ ReportSettings = StudySettings  # the report's settings are its study's
 # the share of a default run's time each section took on the reference machine (2 cores):
 # the estimate of the time left weights the sections still to come by it
 EXPECTED_SHARE = {
-    "design": 0.2,
-    "profiles": 0.1,
-    "metrics": 0.12,
-    "front": 0.25,
-    "robustness": 0.05,
-    "reproduction": 0.03,
-    "convergence": 0.1,
-    "basis-convergence": 0.1,
+    "design": 0.09,
+    "profiles": 0.04,
+    "metrics": 0.09,
+    "front": 0.41,
+    "reproduction": 0.04,
+    "convergence": 0.04,
+    "basis-convergence": 0.02,
+    "sway": 0.08,
+    "shaping": 0.17,
+    "export": 0.02,
 }
 
 

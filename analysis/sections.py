@@ -563,7 +563,7 @@ def shaping_section(study: Study) -> Section:
             modes=s.optimal_modes,
             basis=s.basis,
             intervals=s.optimal_intervals,
-            optima={"comfortable": study.optimum()},
+            optima={"comfortable": study.optimum(), "structured": study.structured()},
             progress=study.progress,
             workers=s.workers if s.workers >= 2 else 0,
         ),

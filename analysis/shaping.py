@@ -42,7 +42,7 @@ from hoistcable.planning.optimal import (
 from hoistcable.planning.profile import PiecewiseProfile
 from hoistcable.planning.ruckig_trajectory import ruckig_for
 from hoistcable.planning.scaled import scale_profile, table6_similarity
-from hoistcable.planning.structured import optimize_structured
+from hoistcable.planning.structured import STRUCTURED_MAX_JERK_M_S3, optimize_structured
 from hoistcable.symbolic.cable import CableModel
 from hoistcable.symbolic.errors import ParameterError
 from hoistcable.symbolic.parameters import Case, System
@@ -71,7 +71,6 @@ OPTIMA = {
     "structured": "structured optimum (seven regions)",
     "joint": "comfortable optimum for prototype and lab model together",
 }
-STRUCTURED_MAX_JERK_M_S3 = 1.5  # at the quintic's own jerk the family holds the quintic alone
 LOW_MODES = 6  # initial states in the lowest modes: string-like, resolved by every basis here
 SHOWN_MODES = 4  # modes listed one by one
 

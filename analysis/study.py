@@ -31,7 +31,7 @@ from hoistcable.planning.profile import PiecewiseProfile
 from hoistcable.planning.quintic import PAPER_BETA, quintic_for
 from hoistcable.planning.ruckig_trajectory import plan_ruckig
 from hoistcable.planning.scaled import scale_profile, table6_similarity
-from hoistcable.planning.structured import optimize_structured
+from hoistcable.planning.structured import STRUCTURED_MAX_JERK_M_S3, optimize_structured
 from hoistcable.symbolic.config import paper_lab
 from hoistcable.symbolic.lab import Lab
 from hoistcable.symbolic.parameters import Case
@@ -244,7 +244,11 @@ class Study:
             "duration_s": quintic_for(self.case.prototype.elevator).duration_s,
             # feasible solves take 30-100 iterations; the cap keeps a hopeless T short
             "max_iter": 200,
-            **({"comfort": COMFORT} if solver == "optimum" else {}),
+            **(
+                {"comfort": COMFORT}
+                if solver == "optimum"
+                else {"max_jerk_m_s3": STRUCTURED_MAX_JERK_M_S3}
+            ),
             **options,
         }
         return {"solver": solver, "system": self.case.prototype, "options": full}
@@ -273,7 +277,8 @@ class Study:
 
     def structured(self, **options: Any) -> OptimalResult:
         """The structured optimum (the seven-region family's parameters as the decision
-        variables, :func:`optimize_structured`) on the converged basis."""
+        variables, :func:`optimize_structured`) on the converged basis, under
+        :data:`STRUCTURED_MAX_JERK_M_S3` unless ``max_jerk_m_s3`` is given."""
         return self._solved(self._optimum_task("structured", options))
 
     def prefetch(self, requests: list[tuple[str, dict[str, Any]]]) -> None:

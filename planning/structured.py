@@ -49,7 +49,11 @@ from hoistcable.symbolic.cable import CableModel
 from hoistcable.symbolic.parameters import System
 from hoistcable.symbolic.simulation import quartic_disturbance
 
-__all__ = ["DESIGN_VARIABLES", "optimize_structured"]
+__all__ = [
+    "DESIGN_VARIABLES",
+    "STRUCTURED_MAX_JERK_M_S3",
+    "optimize_structured",
+]
 
 DESIGN_VARIABLES = (
     "acceleration_s",
@@ -61,6 +65,11 @@ DESIGN_VARIABLES = (
 )
 BETA_MIN = 0.05  # the jerk 1.5 A/(β D) grows without bound as β → 0
 ORDER = 5  # the car's states (p, v, a, j, snap) under a constant fifth derivative
+
+# the jerk limit the report's studies give the structured optimum (1.5 m/s³, the upper end of
+# passenger comfort in lifts): at the quintic's own peak jerk, the default, the seven-region
+# family through the trip holds little but the quintic itself
+STRUCTURED_MAX_JERK_M_S3 = 1.5
 
 
 def _regions(d: list) -> list[tuple[Any, Any, Any]]:
