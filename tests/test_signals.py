@@ -11,8 +11,11 @@ import pytest
 
 # The child runs the CLI with os.fsync slowed down: the temporary file then exists, holding
 # the new content, until the signal arrives (fsync is the last step before the rename).
+# The child starts with Python's own Ctrl-C handler, as from a shell: a child inherits an
+# ignored SIGINT, and an earlier test's dask cluster start may have had it ignored here.
 CHILD = """
-import os, sys, time
+import os, signal, sys, time
+signal.signal(signal.SIGINT, signal.default_int_handler)
 def slow_fsync(fd):
     print("writing", flush=True)
     time.sleep(60)
