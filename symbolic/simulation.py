@@ -353,30 +353,6 @@ def _integrate_gauss(
     if not np.all(np.isfinite(states)):
         raise SimulationError(f"the {model.name} solution is not finite")
     return states, {"nsteps": steps, "step_s": h, "wall_time_s": wall}
-    # the coefficients (and the ends' force) at every Gauss point as numbers: the step
-    # takes them and the model's matrices as inputs, one function for every model of n
-    per_step = [model.coefficients_on(stage_motion)]
-    if ends is not None:
-        m, e = ca.MX.sym("motion", 3), ca.MX.sym("ends", len(END_INPUTS))
-        force = ca.Function("end_force", [m, e], [model.end_force(m, e)])
-        end_stages = _ends_on_grid(ends, stage_times)
-        per_step.append(np.asarray(force.map(stage_times.size)(stage_motion, end_stages)))
-    compiled_step = gauss_step_of_coefficients(model.n, ends is not None, GAUSS_LINEAR_SOLVER)
-    # the matrices as a constant of the calling graph: an input of the mapaccum would be
-    # copied for every step (7 times slower at n = 10)
-    x, h_in = ca.MX.sym("x", 2 * model.n), ca.MX.sym("h")
-    inputs = [ca.MX.sym(f"u{k}", u.shape[0], 2) for k, u in enumerate(per_step)]
-    matrices = ca.DM(model.coefficient_matrices)
-    step = ca.Function(
-        "gauss_step_of_model", [x, *inputs, h_in], [compiled_step(x, *inputs, matrices, h_in)]
-    )
-    started = time.perf_counter()
-    trip = _trip(step, x0, per_step, [h], substeps, grid.size - 1)
-    states = np.hstack([x0[:, None], trip])
-    wall = time.perf_counter() - started
-    if not np.all(np.isfinite(states)):
-        raise SimulationError(f"the {model.name} solution is not finite")
-    return states, {"nsteps": steps, "step_s": h, "wall_time_s": wall}
 
 
 def simulate(
