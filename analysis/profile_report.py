@@ -7,6 +7,7 @@ import math
 from typing import Any
 
 from hoistcable.planning.catalog import named_profile
+from hoistcable.planning.limits import PASSENGER_JERK_M_S3
 from hoistcable.planning.metrics import ride_metrics
 from hoistcable.planning.profile import PiecewiseProfile
 from hoistcable.symbolic import strict_json
@@ -21,7 +22,7 @@ __all__ = [
     "profile_summary",
 ]
 
-COMFORT_JERK_M_S3 = 1.5  # passenger limit of Sec. 1
+COMFORT_JERK_M_S3 = PASSENGER_JERK_M_S3  # ruckig's comfortable jerk limit
 
 
 def profile_summary(profile: PiecewiseProfile) -> dict[str, Any]:

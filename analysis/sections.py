@@ -8,8 +8,6 @@ until every section is done. :data:`SECTIONS` is the registry, in the page's ord
 from __future__ import annotations
 
 import html
-import shutil
-import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,7 +22,7 @@ from hoistcable.analysis.plots import plot_comparison, plot_profiles, plot_tensi
 from hoistcable.analysis.reproduction import NOT_PAPER_CASE, build_table, is_paper_case
 from hoistcable.analysis.shaping import shaping_account, shaping_figure, shaping_html
 from hoistcable.analysis.study import Study, profile_key
-from hoistcable.analysis.sway_section import sway_account, sway_html
+from hoistcable.analysis.sway_section import sway_account, sway_figures, sway_fragment
 from hoistcable.analysis.tension_study import tension_study
 from hoistcable.analysis.tradeoff import plot_tradeoff
 from hoistcable.planning.catalog import named_profile
@@ -539,18 +537,7 @@ def sway_section(study: Study) -> Section:
         lambda: sway_account(study.case, basis=s.basis),
         "building sway: resonance map, steady state at every floor, trips through resonance",
     )
-    # the section's module draws its figures into a folder named figures/ as it renders:
-    # render into a temporary one now and copy its figures beside the page later
-    staging = Path(tempfile.mkdtemp(prefix="hoistcable-sway-")) / "figures"
-    staging.mkdir()
-    text = sway_html(data, staging)
-
-    def write(folder: Path) -> None:
-        for image in sorted(staging.glob("*.png")):
-            shutil.copyfile(image, folder / "figures" / image.name)
-        shutil.rmtree(staging.parent, ignore_errors=True)
-
-    return Section("sway", "Building sway", text, data, write=write)
+    return Section("sway", "Building sway", sway_fragment(data), data, sway_figures(data))
 
 
 @section("shaping")

@@ -19,7 +19,6 @@ optimum's gain rests.
 from __future__ import annotations
 
 import html
-import math
 import time
 from collections.abc import Callable, Mapping
 from typing import Any
@@ -28,6 +27,7 @@ import numpy as np
 
 from hoistcable.analysis.comparison import compare_model_with_prototype
 from hoistcable.analysis.fanout import fan_out_values
+from hoistcable.analysis.page import fmt, table
 from hoistcable.planning.catalog import named_profile
 from hoistcable.planning.limits import check_count, check_instance
 from hoistcable.planning.metrics import ride_quality
@@ -377,20 +377,6 @@ def shaping_account(
 
 
 # -- the section -------------------------------------------------------------------------
-def _fmt(value: Any, digits: int = 4) -> str:
-    if value is None:
-        return "–"
-    if isinstance(value, float):
-        return "inf" if math.isinf(value) else f"{value:.{digits}g}"
-    return html.escape(str(value))
-
-
-def _table(header: list[str], rows: list[list[Any]]) -> str:
-    head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
-    body = "".join("<tr>" + "".join(f"<td>{_fmt(c)}</td>" for c in row) + "</tr>" for row in rows)
-    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
-
-
 def _plot_split(data: dict[str, Any]):
     import matplotlib.pyplot as plt
 
@@ -450,15 +436,15 @@ def shaping_html(data: dict[str, Any], figure: str = "figures/shaping.png") -> s
     by_key = {r["key"]: r for r in rows}
     text = f'<img src="{html.escape(figure)}" alt="adiabatic split">'
     text += (
-        f"<p>The cable's energy at departure, E(0) = {_fmt(ad['initial_energy_J'])} J, is "
-        f"{_fmt(100 * ad['mode_energy_fraction'][0], 3)} % in the first mode. A slowly moving "
+        f"<p>The cable's energy at departure, E(0) = {fmt(ad['initial_energy_J'])} J, is "
+        f"{fmt(100 * ad['mode_energy_fraction'][0], 3)} % in the first mode. A slowly moving "
         "cable keeps the action E_k/ω_k of each mode, so at arrival E_ad = Σ E_k(0) "
-        f"ω_k(l_end)/ω_k(l0) = {_fmt(ad['ratio'])} E(0) for <em>every</em> movement between "
-        f"the two lengths (E l = const would give {_fmt(ad['length_ratio'])}: the rope's weight "
-        f"lowers the ratio to that of the wave's transit time, {_fmt(ad['transit_time_ratio'])}). "
+        f"ω_k(l_end)/ω_k(l0) = {fmt(ad['ratio'])} E(0) for <em>every</em> movement between "
+        f"the two lengths (E l = const would give {fmt(ad['length_ratio'])}: the rope's weight "
+        f"lowers the ratio to that of the wave's transit time, {fmt(ad['transit_time_ratio'])}). "
         "What a profile changes is only the remainder, E(T)/E_ad − 1:</p>"
     )
-    text += _table(
+    text += table(
         [
             "profile",
             "T [s]",
@@ -484,12 +470,12 @@ def shaping_html(data: dict[str, Any], figure: str = "figures/shaping.png") -> s
     c, q = by_key["comfortable"], by_key["quintic"]
     text += (
         f"<p>Over all initial states the geometric mean of E(T)/E(0) is the same for every "
-        f"profile (det A = Π r_k², Liouville; here log det A = {_fmt(c['log_det_amplification'], 6)} "
-        f"for the comfortable optimum, {_fmt(q['log_det_amplification'], 6)} for the quintic, "
-        f"{_fmt(ad['log_det_bound'], 6)} from the frequencies): a gain for one disturbance is a loss "
+        f"profile (det A = Π r_k², Liouville; here log det A = {fmt(c['log_det_amplification'], 6)} "
+        f"for the comfortable optimum, {fmt(q['log_det_amplification'], 6)} for the quintic, "
+        f"{fmt(ad['log_det_bound'], 6)} from the frequencies): a gain for one disturbance is a loss "
         f"for another. Over the states of the lowest {s['low_modes']} modes:</p>"
     )
-    text += _table(
+    text += table(
         ["profile", "mean amplification", "worst", "best", "geometric mean"],
         [
             [
@@ -503,17 +489,17 @@ def shaping_html(data: dict[str, Any], figure: str = "figures/shaping.png") -> s
         ],
     )
     text += (
-        f"<p>The comfortable optimum's mean amplification is {_fmt(c['amplification_low_modes']['mean'])} "
-        f"against the quintic's {_fmt(q['amplification_low_modes']['mean'])}, its worst "
-        f"{_fmt(c['amplification_low_modes']['worst'])} against {_fmt(q['amplification_low_modes']['worst'])}. "
+        f"<p>The comfortable optimum's mean amplification is {fmt(c['amplification_low_modes']['mean'])} "
+        f"against the quintic's {fmt(q['amplification_low_modes']['mean'])}, its worst "
+        f"{fmt(c['amplification_low_modes']['worst'])} against {fmt(q['amplification_low_modes']['worst'])}. "
         f"Over all {2 * s['check_modes']} states of the basis (as the robust objective takes them, "
         "the basis's boundary-layer functions included, whose own ratios are larger): mean "
-        f"{_fmt(c['amplification_all_states']['mean'])} against {_fmt(q['amplification_all_states']['mean'])}, "
-        f"worst {_fmt(c['amplification_all_states']['worst'])} against "
-        f"{_fmt(q['amplification_all_states']['worst'])}.</p>"
+        f"{fmt(c['amplification_all_states']['mean'])} against {fmt(q['amplification_all_states']['mean'])}, "
+        f"worst {fmt(c['amplification_all_states']['worst'])} against "
+        f"{fmt(q['amplification_all_states']['worst'])}.</p>"
     )
     text += "<p>The lab model's prediction of each profile (Table 6 scaling, Eq. 64):</p>"
-    text += _table(
+    text += table(
         [
             "profile",
             "ε [%]",
@@ -534,12 +520,12 @@ def shaping_html(data: dict[str, Any], figure: str = "figures/shaping.png") -> s
     )
     p, m = lab["prototype"], lab["model"]
     text += (
-        f"<p>Why: the model's first mode is amplified {_fmt(m['first_mode_ratio'])} times between "
-        f"its lengths, the prototype's {_fmt(p['first_mode_ratio'])} times. Of that, the lengths "
-        f"(Π4) give {_fmt(m['length_ratio'])} and {_fmt(p['length_ratio'])}, the weight (Π8: "
-        f"the transit time against the length) {_fmt(m['weight_factor'])} and "
-        f"{_fmt(p['weight_factor'])}, the bending at the short length (Π7) "
-        f"{_fmt(m['bending_factor'])} and {_fmt(p['bending_factor'])}. The same mismatch "
+        f"<p>Why: the model's first mode is amplified {fmt(m['first_mode_ratio'])} times between "
+        f"its lengths, the prototype's {fmt(p['first_mode_ratio'])} times. Of that, the lengths "
+        f"(Π4) give {fmt(m['length_ratio'])} and {fmt(p['length_ratio'])}, the weight (Π8: "
+        f"the transit time against the length) {fmt(m['weight_factor'])} and "
+        f"{fmt(p['weight_factor'])}, the bending at the short length (Π7) "
+        f"{fmt(m['bending_factor'])} and {fmt(p['bending_factor'])}. The same mismatch "
         "turns the phase of the vibration over the trip (last column), and an optimum's gain "
         "rests on that phase.</p>"
     )
@@ -558,9 +544,9 @@ def shaping_html(data: dict[str, Any], figure: str = "figures/shaping.png") -> s
     text += (
         f"<p>Planned for prototype and model together (the sum of the two residual energies, "
         f"each over its quintic's), the comfortable optimum gains "
-        f"{_fmt(j['lab_prototype_gain_percent'], 3)} % on the prototype where the model predicts "
-        f"{_fmt(j['lab_predicted_gain_percent'], 3)} % (planned for the prototype alone: "
-        f"{_fmt(c['lab_prototype_gain_percent'], 3)} % and {_fmt(c['lab_predicted_gain_percent'], 3)} %): "
+        f"{fmt(j['lab_prototype_gain_percent'], 3)} % on the prototype where the model predicts "
+        f"{fmt(j['lab_predicted_gain_percent'], 3)} % (planned for the prototype alone: "
+        f"{fmt(c['lab_prototype_gain_percent'], 3)} % and {fmt(c['lab_predicted_gain_percent'], 3)} %): "
         f"{verdict}.</p>"
     )
     text += (
@@ -568,6 +554,6 @@ def shaping_html(data: dict[str, Any], figure: str = "figures/shaping.png") -> s
         f"{s['intervals']}, comfort bound {s['cruise_peak_to_peak_bound_m_s2']} m/s² and jerk "
         f"variation {s['jerk_variation_bound']} x the quintic's, the structured one under |j| ≤ "
         f"{s['structured_max_jerk_m_s3']} m/s³; re-simulated at n = {s['check_modes']}; lab "
-        f"at n = {s['lab_modes']}. Computed in {_fmt(data['time_s'], 3)} s ({_fmt(data['cpu_time_s'], 3)} s of CPU).</p>"
+        f"at n = {s['lab_modes']}. Computed in {fmt(data['time_s'], 3)} s ({fmt(data['cpu_time_s'], 3)} s of CPU).</p>"
     )
     return text

@@ -8,6 +8,7 @@ import html
 from pathlib import Path
 from typing import Any
 
+from hoistcable.analysis.page import table
 from hoistcable.analysis.sway_study import (
     DEFAULT_BAND,
     DEFAULT_CLEARANCE_M,
@@ -19,7 +20,7 @@ from hoistcable.analysis.sway_trips import SLOWER_SPEEDS, plot_trips, trip_study
 from hoistcable.symbolic.building import Building, load_building
 from hoistcable.symbolic.parameters import Case
 
-__all__ = ["sway_account", "sway_html"]
+__all__ = ["sway_account", "sway_figures", "sway_fragment", "sway_html"]
 
 
 def sway_account(
@@ -61,31 +62,36 @@ def sway_account(
     }
 
 
-def _cell(value: Any) -> str:
-    if isinstance(value, float):
-        return f"{value:.4g}"
-    return html.escape(str(value))
-
-
-def _table(header: list[str], rows: list[list[Any]]) -> str:
-    head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
-    body = "".join("<tr>" + "".join(f"<td>{_cell(v)}</td>" for v in row) + "</tr>" for row in rows)
-    return f'<table class="sway"><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>'
-
-
 def _floors(floors: list[int]) -> str:
     return html.escape(", ".join(map(str, floors))) if floors else "none"
 
 
+def sway_figures(data: dict[str, Any]) -> dict[str, Any]:
+    """The section's figures from :func:`sway_account`'s ``data``, by file name: the
+    resonance map (``sway_map.png``) and, with trips, the trips (``sway_trips.png``)."""
+    figures = {"sway_map.png": plot_sway(data["study"])}
+    if data.get("trips"):
+        figures["sway_trips.png"] = plot_trips(data["trips"])
+    return figures
+
+
 def sway_html(data: dict[str, Any], figure_dir: str | Path, *, force: bool = False) -> str:
-    """The section's HTML from :func:`sway_account`'s ``data``; the figures go to
-    ``figure_dir`` (``sway_map.png``, ``sway_trips.png``) and are linked as
-    ``<figure_dir's name>/...``, for a page in figure_dir's parent."""
+    """The section's HTML from :func:`sway_account`'s ``data``, its figures
+    (:func:`sway_figures`) written to ``figure_dir`` and linked as ``<figure_dir's
+    name>/...``, for a page in figure_dir's parent."""
     from hoistcable.analysis.plots import save_figure
 
     folder = Path(figure_dir)
+    for name, figure in sway_figures(data).items():
+        save_figure(figure, folder / name, force=force)
+    return sway_fragment(data, folder.name)
+
+
+def sway_fragment(data: dict[str, Any], figures: str = "figures") -> str:
+    """The section's HTML from :func:`sway_account`'s ``data``, with the figures of
+    :func:`sway_figures` linked in the folder ``figures`` beside the page."""
+    folder = html.escape(figures)
     s = data["study"]
-    save_figure(plot_sway(s), folder / "sway_map.png", force=force)
     lo, hi = s["band_Hz"]
     parts = [
         f"<p>Building {s['building_frequency_Hz']:.4g} Hz (period {s['building_period_s']:.4g}"
@@ -93,8 +99,7 @@ def sway_html(data: dict[str, Any], figure_dir: str | Path, *, force: bool = Fal
         f"{s['top_amplitude_m']:.4g} m at the machine room, rope damping ζ = "
         f"{s['damping_ratio']:g}, {html.escape(s['target'])}, n = {s['modes']} "
         f"{html.escape(s['basis'])}.</p>",
-        f'<img src="{html.escape(folder.name)}/sway_map.png" alt="resonance map and steady '
-        'state against floor">',
+        f'<img src="{folder}/sway_map.png" alt="resonance map and steady state against floor">',
     ]
     rows = [
         [
@@ -108,9 +113,10 @@ def sway_html(data: dict[str, Any], figure_dir: str | Path, *, force: bool = Fal
         for r in s["floors"]
     ]
     parts.append(
-        _table(
+        table(
             ["floor", "l [m]", "f1 [Hz]", "f2 [Hz]", "f3 [Hz]", "|y| [m]", "rel. [m]", "ampl."],
             rows,
+            "sway",
         )
     )
     wind = s["wind"]
@@ -131,12 +137,9 @@ def sway_html(data: dict[str, Any], figure_dir: str | Path, *, force: bool = Fal
     )
     t = data.get("trips")
     if t:
-        save_figure(plot_trips(t), folder / "sway_trips.png", force=force)
+        parts.append(f'<img src="{folder}/sway_trips.png" alt="trips through resonance">')
         parts.append(
-            f'<img src="{html.escape(folder.name)}/sway_trips.png" alt="trips through resonance">'
-        )
-        parts.append(
-            _table(
+            table(
                 ["profile", "T [s]", "v [m/s]", "peak rel. [m]", "at floor", "E arrival [J]"],
                 [
                     [
@@ -149,6 +152,7 @@ def sway_html(data: dict[str, Any], figure_dir: str | Path, *, force: bool = Fal
                     ]
                     for r in t["trips"]
                 ],
+                "sway",
             )
         )
         parts.append(

@@ -5,4 +5,12 @@ from __future__ import annotations
 
 from hoistcable.symbolic.checks import check_count, check_instance, check_positive, check_range
 
-__all__ = ["check_count", "check_instance", "check_positive", "check_range"]
+__all__ = [
+    "PASSENGER_JERK_M_S3",
+    "check_count",
+    "check_instance",
+    "check_positive",
+    "check_range",
+]
+
+PASSENGER_JERK_M_S3 = 1.5  # the jerk passengers tolerate (Sec. 1)

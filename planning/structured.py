@@ -31,6 +31,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from hoistcable.planning.limits import PASSENGER_JERK_M_S3
 from hoistcable.planning.metrics import ride_quality
 from hoistcable.planning.optimal import (
     OptimalResult,
@@ -66,10 +67,10 @@ DESIGN_VARIABLES = (
 BETA_MIN = 0.05  # the jerk 1.5 A/(β D) grows without bound as β → 0
 ORDER = 5  # the car's states (p, v, a, j, snap) under a constant fifth derivative
 
-# the jerk limit the report's studies give the structured optimum (1.5 m/s³, the upper end of
-# passenger comfort in lifts): at the quintic's own peak jerk, the default, the seven-region
-# family through the trip holds little but the quintic itself
-STRUCTURED_MAX_JERK_M_S3 = 1.5
+# the jerk limit the report's studies give the structured optimum, the passengers' (Sec. 1):
+# at the quintic's own peak jerk, the default, the seven-region family through the trip
+# holds little but the quintic itself
+STRUCTURED_MAX_JERK_M_S3 = PASSENGER_JERK_M_S3
 
 
 def _regions(d: list) -> list[tuple[Any, Any, Any]]:
