@@ -174,7 +174,7 @@ def plot_tensions(studies: Mapping[str, object]) -> plt.Figure:
 def plot_comparison(comparison) -> plt.Figure:
     """Fig. 6: the prototype's particle displacement, velocity and energy (solid) and the
     model's prediction at prototype scale (dashed)."""
-    from hoistcable.analysis.comparison import Comparison
+    from hoistcable.analysis.studies.comparison import Comparison
 
     check_instance("comparison", comparison, Comparison)
     p, m = comparison.prototype, comparison.predicted

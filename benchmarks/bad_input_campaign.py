@@ -15,7 +15,7 @@ Each case is classified:
   is more than one line, or an output was damaged.
 
 Usage: ``python benchmarks/bad_input_campaign.py [-v]`` (about a minute; most cases run
-the CLI in-process through ``analysis.cli.main``, the signal and pipe cases in a child).
+the CLI in-process through ``analysis.cli.commands.main``, the signal and pipe cases in a child).
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import hoistcable.symbolic.files as files
-from hoistcable.analysis.cli import _parser, main
+from hoistcable.analysis.cli.commands import _parser, main
 from hoistcable.symbolic.errors import ParameterError
 
 OLD = "old content\n"
@@ -479,7 +479,7 @@ def child(argv: list[str], slow_write: bool) -> subprocess.Popen:
             if slow_write
             else ""
         )
-        + "from analysis.cli import main\nsys.exit(main(sys.argv[1:]))\n"
+        + "from analysis.cli.commands import main\nsys.exit(main(sys.argv[1:]))\n"
     )
     return subprocess.Popen(
         [sys.executable, "-c", code, *argv],
@@ -695,10 +695,10 @@ def json_cases(c: Campaign) -> None:
 
 
 def api_cases(c: Campaign) -> None:
-    from hoistcable.analysis.comparison import compare_model_with_prototype
-    from hoistcable.analysis.frequency_table import frequency_table
     from hoistcable.analysis.plots import save_figure
-    from hoistcable.analysis.tension_study import tension_study
+    from hoistcable.analysis.studies.comparison import compare_model_with_prototype
+    from hoistcable.analysis.studies.frequency_table import frequency_table
+    from hoistcable.analysis.studies.tension_study import tension_study
     from hoistcable.planning.catalog import named_profile
     from hoistcable.planning.motion import car_motion
     from hoistcable.planning.profile import PiecewiseProfile

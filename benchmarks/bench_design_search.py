@@ -35,15 +35,14 @@ import time
 import casadi as ca
 import numpy as np
 
-from hoistcable.analysis.comparison import compare_with_prototype_result, simulate_prototype
-from hoistcable.analysis.design_checks import (
+from hoistcable.analysis.design.checks import (
     check_design,
     design_from_case_model,
     design_profile,
     model_system,
 )
-from hoistcable.analysis.design_objectives import OBJECTIVES, Setting, prepare
-from hoistcable.analysis.design_search import (
+from hoistcable.analysis.design.objectives import OBJECTIVES, Setting, prepare
+from hoistcable.analysis.design.search import (
     SEARCH_BASIS,
     SEARCH_MODES,
     SPEED_SAMPLES,
@@ -57,7 +56,8 @@ from hoistcable.analysis.design_search import (
     score_design,
     speed_range_m_s,
 )
-from hoistcable.analysis.fanout import fan_out
+from hoistcable.analysis.studies.comparison import compare_with_prototype_result, simulate_prototype
+from hoistcable.analysis.sweeps.fanout import fan_out
 from hoistcable.symbolic.config import load_case, load_lab
 from hoistcable.symbolic.scaling import practical_model
 

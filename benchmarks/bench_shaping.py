@@ -23,7 +23,7 @@ import time
 
 import casadi as ca
 
-from hoistcable.analysis.shaping import residual_split, shaping_account
+from hoistcable.analysis.studies.shaping import residual_split, shaping_account
 from hoistcable.planning.optimal import Comfort, optimize_profile, verify_optimal
 from hoistcable.symbolic.cable import CableModel
 from hoistcable.symbolic.config import paper_case

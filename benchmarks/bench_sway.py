@@ -14,7 +14,7 @@ import time
 
 import numpy as np
 
-from hoistcable.analysis.sway_study import resonance_map
+from hoistcable.analysis.sway.study import resonance_map
 from hoistcable.symbolic import paper_case
 from hoistcable.symbolic.building import harmonic_sway, load_building
 from hoistcable.symbolic.cable import CableModel

@@ -27,7 +27,7 @@ def _peak_rss_MB() -> float:
 
 def _timed(task: dict) -> float:
     """One point; the CPU time it took in its process (pickled by value to the workers)."""
-    from hoistcable.analysis.sweep import run_point
+    from hoistcable.analysis.sweeps.run import run_point
 
     started = time.process_time()
     run_point(task)
@@ -46,8 +46,8 @@ def main() -> None:
     import casadi as ca
     from distributed import Client, LocalCluster
 
-    from hoistcable.analysis.fanout import ONE_THREAD, fan_out
-    from hoistcable.analysis.sweep_spec import spec_from_mapping
+    from hoistcable.analysis.sweeps.fanout import ONE_THREAD, fan_out
+    from hoistcable.analysis.sweeps.spec import spec_from_mapping
 
     durations = [38.0 + 0.5 * k for k in range(args.points)]
     spec = spec_from_mapping(

@@ -9,8 +9,8 @@ and prints the energy error ε of Eq. (64). Usage:
 
 import argparse
 
-from hoistcable.analysis.comparison import compare_model_with_prototype
 from hoistcable.analysis.plots import plot_comparison, save_figure
+from hoistcable.analysis.studies.comparison import compare_model_with_prototype
 from hoistcable.symbolic import paper_case
 
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])

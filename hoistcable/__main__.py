@@ -1,5 +1,5 @@
 """``python -m hoistcable``: the command line."""
 
-from hoistcable.analysis.cli import main
+from hoistcable.analysis.cli.commands import main
 
 raise SystemExit(main())

@@ -3,7 +3,7 @@ bad argument lists. Every case must end with exit status 2 and exactly one line 
 ``hoistcable: error: KEY = VALUE: ...``, that names the key and says what is allowed (the
 word "must"), without a traceback, and leave a pre-existing output file as it was.
 
-The CLI runs in-process through ``analysis.cli.main``; every bad value is refused before
+The CLI runs in-process through ``analysis.cli.commands.main``; every bad value is refused before
 any computation, so each example takes milliseconds."""
 
 import copy
@@ -20,7 +20,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from hoistcable.analysis.cli import main
+from hoistcable.analysis.cli.commands import main
 from hoistcable.planning.catalog import named_profile
 from hoistcable.symbolic.config import paper_case
 

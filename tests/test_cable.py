@@ -438,7 +438,7 @@ def test_moving_end_force_agrees_with_the_frequency_domain_sway_model():
 def test_frequencies_command_shows_the_basis_error(capsys):
     import json
 
-    from hoistcable.analysis.cli import main
+    from hoistcable.analysis.cli.commands import main
 
     assert main(["frequencies", "--basis", "layered", "--json"]) == 0
     table = json.loads(capsys.readouterr().out)

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from hoistcable.analysis.cli import main
+from hoistcable.analysis.cli.commands import main
 
 
 def test_design_json(capsys):

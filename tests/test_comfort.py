@@ -95,7 +95,7 @@ def test_bad_comfort_bounds():
 
 
 def test_cli_comfort_on_by_default_and_off_for_research(capsys):
-    from hoistcable.analysis.cli import main
+    from hoistcable.analysis.cli.commands import main
 
     args = ["optimize", "--basis", "clamped", "--modes", "4", "--intervals", "40"]
     args += ["--check-modes", "8", "--json"]

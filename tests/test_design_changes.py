@@ -5,9 +5,9 @@ import math
 
 import pytest
 
-from hoistcable.analysis.design_changes import LEVERS, nearest_feasible
-from hoistcable.analysis.design_checks import check_design, design_from_case_model, model_system
-from hoistcable.analysis.design_search import screen
+from hoistcable.analysis.design.changes import LEVERS, nearest_feasible
+from hoistcable.analysis.design.checks import check_design, design_from_case_model, model_system
+from hoistcable.analysis.design.search import screen
 from hoistcable.symbolic.config import lab_from_mapping
 from hoistcable.symbolic.scaling import practical_model
 
@@ -142,9 +142,9 @@ def test_loosened_slip_bound_finds_the_practical_design(case):
 def test_report_and_verdict_name_the_smallest_change(case):
     # the report's design section and its verdict read the search's data: with no design
     # feasible they show the smallest changes, the friction first (Sec. 5.2's coating)
-    from hoistcable.analysis.design import design_summary, optimization_summary
-    from hoistcable.analysis.sections import _verdict_html
-    from hoistcable.analysis.verdicts import case_verdicts, verdicts_html
+    from hoistcable.analysis.design.summary import design_summary, optimization_summary
+    from hoistcable.analysis.report.sections import _verdict_html
+    from hoistcable.analysis.report.verdicts import case_verdicts, verdicts_html
 
     lab = lab_from_mapping(PAPER_HARDWARE)
     data = {

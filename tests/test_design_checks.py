@@ -8,15 +8,15 @@ from pathlib import Path
 
 import pytest
 
-from hoistcable.analysis.cli import main
-from hoistcable.analysis.design_checks import (
+from hoistcable.analysis.cli.commands import main
+from hoistcable.analysis.design.checks import (
     CHECKS,
     check_design,
     design_from_case_model,
     design_profile,
     model_system,
 )
-from hoistcable.analysis.design_search import screen
+from hoistcable.analysis.design.search import screen
 from hoistcable.symbolic.config import lab_from_mapping, load_case, load_lab, paper_lab
 from hoistcable.symbolic.errors import ParameterError
 from hoistcable.symbolic.scaling import practical_model
@@ -218,7 +218,7 @@ def test_design_json_has_checks_for_every_design(capsys):
 
 @pytest.mark.parametrize("group", ["Pi7", "Pi8", "Pi9"])
 def test_one_at_a_time_matches_one_group_only(case, group):
-    from hoistcable.analysis.design_search import _matched
+    from hoistcable.analysis.design.search import _matched
     from hoistcable.symbolic.pigroups import characteristic_pi_groups
 
     e = case.model.elevator

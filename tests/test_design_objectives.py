@@ -8,15 +8,15 @@ import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
-from hoistcable.analysis.comparison import energy_error_percent
-from hoistcable.analysis.design_checks import model_system
-from hoistcable.analysis.design_objectives import (
+from hoistcable.analysis.design.checks import model_system
+from hoistcable.analysis.design.objectives import (
     OBJECTIVES,
     Setting,
     first_frequency_ratios,
     prepare,
 )
-from hoistcable.analysis.design_search import DesignChoice
+from hoistcable.analysis.design.search import DesignChoice
+from hoistcable.analysis.studies.comparison import energy_error_percent
 from hoistcable.planning.motion import car_motion
 from hoistcable.planning.quintic import quintic_for
 from hoistcable.planning.ruckig_trajectory import ruckig_for

@@ -9,15 +9,9 @@ import tomllib
 import numpy as np
 import pytest
 
-from hoistcable.analysis.cli import main
-from hoistcable.analysis.comparison import (
-    compare_model_with_prototype,
-    compare_with_prototype_result,
-    simulate_prototype,
-)
-from hoistcable.analysis.design import design_summary, format_optimization, optimization_summary
-from hoistcable.analysis.design_checks import design_profile, model_system
-from hoistcable.analysis.design_search import (
+from hoistcable.analysis.cli.commands import main
+from hoistcable.analysis.design.checks import design_profile, model_system
+from hoistcable.analysis.design.search import (
     SEARCH_BASIS,
     SEARCH_MODES,
     SPEED_SAMPLES,
@@ -27,6 +21,16 @@ from hoistcable.analysis.design_search import (
     predicted_error_percent,
     screen,
     search_step_s,
+)
+from hoistcable.analysis.design.summary import (
+    design_summary,
+    format_optimization,
+    optimization_summary,
+)
+from hoistcable.analysis.studies.comparison import (
+    compare_model_with_prototype,
+    compare_with_prototype_result,
+    simulate_prototype,
 )
 from hoistcable.planning.catalog import named_profile
 from hoistcable.symbolic.config import case_from_mapping, lab_from_mapping, load_case, paper_lab

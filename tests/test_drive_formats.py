@@ -11,7 +11,7 @@ import re
 import numpy as np
 import pytest
 
-from hoistcable.analysis.cli import main
+from hoistcable.analysis.cli.commands import main
 from hoistcable.planning.drive_formats import (
     CSP_CYCLES_S,
     DRIVE_FORMATS,

@@ -8,7 +8,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from hoistcable.analysis.cli import main
+from hoistcable.analysis.cli.commands import main
 from hoistcable.symbolic.export import export_functions, theta_of, write_export
 from hoistcable.symbolic.galerkin import modal_ode
 from hoistcable.symbolic.tension import top_of_car_tension

@@ -10,11 +10,11 @@ from contextlib import redirect_stderr, redirect_stdout
 import numpy as np
 import pytest
 
-from hoistcable.analysis.arguments import MAX_MODES
-from hoistcable.analysis.cli import _parser, main
-from hoistcable.analysis.comparison import compare_model_with_prototype
-from hoistcable.analysis.frequency_table import frequency_table
-from hoistcable.analysis.tension_study import tension_study
+from hoistcable.analysis.cli.arguments import MAX_MODES
+from hoistcable.analysis.cli.commands import _parser, main
+from hoistcable.analysis.studies.comparison import compare_model_with_prototype
+from hoistcable.analysis.studies.frequency_table import frequency_table
+from hoistcable.analysis.studies.tension_study import tension_study
 from hoistcable.planning.catalog import KINDS, TARGETS, named_profile
 from hoistcable.planning.feasibility import check_profile_fits
 from hoistcable.planning.motion import car_motion

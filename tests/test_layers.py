@@ -46,7 +46,7 @@ def test_package_imports_follow_the_layers(package):
 
 def test_the_layer_check_sees_a_violation(tmp_path):
     bad = tmp_path / "bad.py"
-    bad.write_text("import numpy\nfrom hoistcable.analysis.cli import main\n")
+    bad.write_text("import numpy\nfrom hoistcable.analysis.cli.commands import main\n")
     assert imported_top_names(bad) & FORBIDDEN["symbolic"] == {"analysis"}
 
 

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from hoistcable.analysis.plots import log_axis
-from hoistcable.analysis.sway_section import sway_figures
-from hoistcable.analysis.sway_study import plot_sway
+from hoistcable.analysis.sway.section import sway_figures
+from hoistcable.analysis.sway.study import plot_sway
 
 
 def _sway_data(f_low_Hz, f_high_Hz, amplitude_low_m, amplitude_high_m, floors=40):

@@ -6,7 +6,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from hoistcable.analysis.cli import main
+from hoistcable.analysis.cli.commands import main
 from hoistcable.planning.measured_state import (
     RopeMeasurement,
     estimate_modal_state,

@@ -11,7 +11,7 @@ from contextlib import redirect_stderr, redirect_stdout
 import pytest
 
 import hoistcable.symbolic.files as files
-from hoistcable.analysis.cli import main
+from hoistcable.analysis.cli.commands import main
 from hoistcable.symbolic.errors import ParameterError
 from hoistcable.symbolic.files import write_folder_atomic, write_text_atomic
 

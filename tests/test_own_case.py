@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from hoistcable.analysis.cli import main
-from hoistcable.analysis.report import build_report
-from hoistcable.analysis.sway_study import DEFAULT_BAND
+from hoistcable.analysis.cli.commands import main
+from hoistcable.analysis.report.build import build_report
+from hoistcable.analysis.sway.study import DEFAULT_BAND
 from hoistcable.symbolic.config import load_case
 from hoistcable.symbolic.errors import ParameterError
 

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from hoistcable.analysis.cli import main
-from hoistcable.analysis.study import Study
+from hoistcable.analysis.cli.commands import main
+from hoistcable.analysis.studies.study import Study
 from hoistcable.planning.catalog import TRAVEL_RTOL, ProfileFileWarning, named_profile
 from hoistcable.planning.feasibility import LIMIT_RTOL
 from hoistcable.planning.quintic import quintic_for

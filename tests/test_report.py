@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from hoistcable.analysis.report import ReportSettings, build_report
+from hoistcable.analysis.report.build import ReportSettings, build_report
 from hoistcable.symbolic.errors import ParameterError
 
 # every study at a few modes; the studies past the paper on the clamped basis too, whose
@@ -263,7 +263,7 @@ def _cli_json(*argv: str) -> dict:
     import io
     from contextlib import redirect_stderr, redirect_stdout
 
-    from hoistcable.analysis.cli import main
+    from hoistcable.analysis.cli.commands import main
 
     out = io.StringIO()
     with redirect_stdout(out), redirect_stderr(io.StringIO()):
@@ -288,7 +288,7 @@ def test_optima_fanned_out_are_those_solved_here(case):
     # the same NLP on a worker process and here: the same IPOPT iterations, the same profile
     import dataclasses
 
-    from hoistcable.analysis.study import Study
+    from hoistcable.analysis.studies.study import Study
 
     request = [("optimum", {"duration_s": 39.0})]
     fanned = Study(case, dataclasses.replace(SMALL, workers=2))

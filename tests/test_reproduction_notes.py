@@ -6,9 +6,8 @@ import json
 
 import pytest
 
-from hoistcable.analysis.cli import main
-from hoistcable.analysis.comparison import compare_model_with_prototype
-from hoistcable.analysis.reproduction import (
+from hoistcable.analysis.cli.commands import main
+from hoistcable.analysis.reproduction.table import (
     NOT_PAPER_CASE,
     all_rows,
     build_table,
@@ -16,6 +15,7 @@ from hoistcable.analysis.reproduction import (
     format_text,
     shared_notes,
 )
+from hoistcable.analysis.studies.comparison import compare_model_with_prototype
 from hoistcable.symbolic.config import _builtin_case_table, case_from_mapping, load_case
 
 # A taller prototype (l0p 171 -> 181 m, so a 160 m travel), a heavier car (756 -> 800 kg)
@@ -119,7 +119,7 @@ def test_a_name_alone_keeps_the_papers_case(tmp_path):
 def test_reproduce_json_says_the_case_is_not_the_papers(tmp_path, capsys, monkeypatch, cheap):
     # the coarse comparison stands in for the command's n = 30 and 60 (the labels are
     # under test here, not ε)
-    from hoistcable.analysis import reproduction
+    from hoistcable.analysis.reproduction import table as reproduction
 
     monkeypatch.setattr(reproduction, "compare_model_with_prototype", lambda c, modes: cheap)
     path = tmp_path / "taller.toml"

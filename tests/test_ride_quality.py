@@ -94,7 +94,7 @@ def test_filter_passes_steady_and_halves_power_at_the_corner():
 def test_profile_json_carries_the_ride_quality(capsys):
     import json
 
-    from hoistcable.analysis.cli import main
+    from hoistcable.analysis.cli.commands import main
 
     assert main(["profile", "--json"]) == 0
     rq = json.loads(capsys.readouterr().out)["metrics"]["ride_quality"]

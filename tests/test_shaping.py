@@ -93,7 +93,7 @@ def test_weighted_rope_follows_its_frozen_frequencies_not_its_length(case):
 
 def test_transit_time_has_its_closed_form(case):
     """τ = (2/g)(√(T_top/ρ) − √(T0/ρ)) for T = T0 + ρ g s: the quadrature against it."""
-    from hoistcable.analysis.shaping import transit_time_s
+    from hoistcable.analysis.studies.shaping import transit_time_s
 
     system = case.prototype
     e = system.elevator
@@ -164,7 +164,7 @@ def test_a_companion_that_is_the_system_itself_changes_nothing(case):
 
 @pytest.mark.slow
 def test_shaping_account_agrees_with_verify_optimal(case, tmp_path):
-    from hoistcable.analysis.shaping import shaping_account, shaping_figure, shaping_html
+    from hoistcable.analysis.studies.shaping import shaping_account, shaping_figure, shaping_html
     from hoistcable.planning.optimal import COMFORT, optimize_profile, verify_optimal
     from hoistcable.planning.structured import optimize_structured
     from hoistcable.symbolic import strict_json

@@ -20,7 +20,7 @@ def slow_fsync(fd):
     print("writing", flush=True)
     time.sleep(60)
 os.fsync = slow_fsync
-from hoistcable.analysis.cli import main
+from hoistcable.analysis.cli.commands import main
 sys.exit(main(sys.argv[1:]))
 """
 OLD = '{"old": "content"}\n'

@@ -6,7 +6,10 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from hoistcable.analysis.comparison import compare_model_with_prototype, energy_error_percent
+from hoistcable.analysis.studies.comparison import (
+    compare_model_with_prototype,
+    energy_error_percent,
+)
 from hoistcable.planning.catalog import named_profile
 from hoistcable.planning.motion import car_motion
 from hoistcable.symbolic import ParameterError

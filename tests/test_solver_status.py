@@ -130,7 +130,7 @@ def test_a_stopped_structured_solve_keeps_its_iterate(case):
 
 
 def test_cli_on_a_stopped_solve(tmp_path, capsys):
-    from hoistcable.analysis.cli import main
+    from hoistcable.analysis.cli.commands import main
 
     profile, log = tmp_path / "p.json", tmp_path / "ipopt.log"
     assert main([*CLI, "--json", "-o", str(profile), "--log", str(log)]) == 3
@@ -151,7 +151,7 @@ def test_cli_on_a_stopped_solve(tmp_path, capsys):
 
 
 def test_cli_text_on_a_stopped_solve(capsys):
-    from hoistcable.analysis.cli import main
+    from hoistcable.analysis.cli.commands import main
 
     assert main(CLI) == 3
     out, err = capsys.readouterr()
@@ -161,7 +161,7 @@ def test_cli_text_on_a_stopped_solve(capsys):
 
 
 def test_cli_log_is_checked_first(tmp_path, capsys):
-    from hoistcable.analysis.cli import main
+    from hoistcable.analysis.cli.commands import main
 
     existing = tmp_path / "ipopt.log"
     existing.write_text("kept")

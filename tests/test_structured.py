@@ -63,7 +63,7 @@ def test_with_the_comfort_jerk_limit_it_gains_and_holds_the_limits(case):
 def test_cli_structured(capsys):
     import json
 
-    from hoistcable.analysis.cli import main
+    from hoistcable.analysis.cli.commands import main
 
     args = ["optimize", "--structured", "--basis", "clamped", "--modes", "4"]
     args += ["--check-modes", "8", "--json"]

@@ -9,8 +9,8 @@ import json
 import numpy as np
 import pytest
 
-from hoistcable.analysis.cli import main
-from hoistcable.analysis.sway_study import resonance_map, sway_study
+from hoistcable.analysis.cli.commands import main
+from hoistcable.analysis.sway.study import resonance_map, sway_study
 from hoistcable.symbolic import ParameterError, load_case, paper_case
 from hoistcable.symbolic.building import (
     Harmonics,

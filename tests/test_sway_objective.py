@@ -7,7 +7,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from hoistcable.analysis.sway_trips import _steady_start, sway_ends
+from hoistcable.analysis.sway.trips import _steady_start, sway_ends
 from hoistcable.planning.motion import car_motion
 from hoistcable.planning.optimal import _substeps
 from hoistcable.planning.profile import ProfileError

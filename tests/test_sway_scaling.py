@@ -6,8 +6,8 @@ import dataclasses
 
 import numpy as np
 
-from hoistcable.analysis.comparison import energy_error_percent
-from hoistcable.analysis.sway_trips import sway_ends
+from hoistcable.analysis.studies.comparison import energy_error_percent
+from hoistcable.analysis.sway.trips import sway_ends
 from hoistcable.planning.motion import car_motion
 from hoistcable.planning.quintic import quintic_for
 from hoistcable.symbolic import paper_case

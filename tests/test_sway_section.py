@@ -8,8 +8,8 @@ import json
 import numpy as np
 import pytest
 
-from hoistcable.analysis.sway_section import sway_account, sway_html
-from hoistcable.analysis.sway_study import WIND_SAMPLES, sway_study
+from hoistcable.analysis.sway.section import sway_account, sway_html
+from hoistcable.analysis.sway.study import WIND_SAMPLES, sway_study
 from hoistcable.symbolic import paper_case
 from hoistcable.symbolic.building import Harmonics
 from hoistcable.symbolic.cable import CableModel

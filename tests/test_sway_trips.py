@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hoistcable.analysis.sway_trips import sway_ends, trip_profiles, trip_under_sway
+from hoistcable.analysis.sway.trips import sway_ends, trip_profiles, trip_under_sway
 from hoistcable.planning.catalog import named_profile
 from hoistcable.planning.motion import car_motion
 from hoistcable.planning.yardstick import steady_start
@@ -83,7 +83,7 @@ def test_trip_profiles_and_bad_sway():
 
 
 def test_cli_trip_refusals(tmp_path, capsys):
-    from hoistcable.analysis.cli import main
+    from hoistcable.analysis.cli.commands import main
 
     t = np.arange(0, 400, 0.1)
     record = tmp_path / "r.csv"

@@ -11,10 +11,10 @@ from pathlib import Path
 
 import pytest
 
-from hoistcable.analysis.cli import main
-from hoistcable.analysis.fanout import fan_out
-from hoistcable.analysis.sweep import RECORDS, run_point, run_sweep
-from hoistcable.analysis.sweep_spec import load_spec, spec_from_mapping
+from hoistcable.analysis.cli.commands import main
+from hoistcable.analysis.sweeps.fanout import fan_out
+from hoistcable.analysis.sweeps.run import RECORDS, run_point, run_sweep
+from hoistcable.analysis.sweeps.spec import load_spec, spec_from_mapping
 from hoistcable.symbolic.config import case_from_mapping
 from hoistcable.symbolic.errors import ParameterError
 from tests.conftest import free_port

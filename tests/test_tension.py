@@ -7,7 +7,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from hoistcable.analysis.tension_study import tension_study
+from hoistcable.analysis.studies.tension_study import tension_study
 from hoistcable.planning.catalog import named_profile
 from hoistcable.symbolic.config import case_from_mapping
 from hoistcable.symbolic.errors import ParameterError

@@ -5,10 +5,10 @@ import json
 
 import pytest
 
-from hoistcable.analysis.cli import main
-from hoistcable.analysis.sections import front_section
-from hoistcable.analysis.study import Study, StudySettings
-from hoistcable.analysis.tradeoff import plot_tradeoff, tradeoff
+from hoistcable.analysis.cli.commands import main
+from hoistcable.analysis.report.sections import front_section
+from hoistcable.analysis.studies.study import Study, StudySettings
+from hoistcable.analysis.studies.tradeoff import plot_tradeoff, tradeoff
 from hoistcable.planning.quintic import quintic_for
 from hoistcable.planning.yardstick import residual_energy
 from hoistcable.symbolic.cable import CableModel

@@ -103,7 +103,7 @@ def test_a_sway_energy_optimum_is_verified_under_its_sway():
     # 1.3e-7; tolerance 1e-5). Without the sway the yardstick measures another trip, from
     # the disturbance of Eq. (62) (3.6 J against 0.36 J here): a check without it is
     # refused.
-    from hoistcable.analysis.sway_trips import trip_under_sway
+    from hoistcable.analysis.sway.trips import trip_under_sway
     from hoistcable.planning.optimal import optimize_profile, verify_optimal
     from hoistcable.symbolic.building import harmonic_sway
 
@@ -147,7 +147,7 @@ def test_the_optimize_command_verifies_under_the_sway_it_planned_for(capsys):
     # (measured 4.9e-4 off; tolerance 1e-2, as above)
     import json
 
-    from hoistcable.analysis.cli import main
+    from hoistcable.analysis.cli.commands import main
     from hoistcable.planning.sway_objective import sway_load_for
 
     argv = ["optimize", "--objective", "sway-energy", "--basis", "clamped", "--modes", "3"]

@@ -6,8 +6,13 @@ import functools
 
 import pytest
 
-from hoistcable.analysis.comparison import compare_model_with_prototype
-from hoistcable.analysis.reproduction import all_rows, build_table, evaluate, printed_tolerance
+from hoistcable.analysis.reproduction.table import (
+    all_rows,
+    build_table,
+    evaluate,
+    printed_tolerance,
+)
+from hoistcable.analysis.studies.comparison import compare_model_with_prototype
 from hoistcable.symbolic.config import paper_case
 from hoistcable.symbolic.parameters import Case, System
 

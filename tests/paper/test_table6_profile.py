@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from hoistcable.analysis.reproduction import printed_tolerance
-from hoistcable.analysis.reproduction_rows import TABLE6
+from hoistcable.analysis.reproduction.rows import TABLE6
+from hoistcable.analysis.reproduction.table import printed_tolerance
 from hoistcable.planning.quintic import quintic_for
 from hoistcable.planning.scaled import model_profile, scale_profile
 from hoistcable.symbolic.scaling import Similarity

@@ -17,14 +17,14 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-from hoistcable.analysis.comparison import (
+from hoistcable.analysis.studies.comparison import (
     Comparison,
     compare_with_prototype_result,
     simulate_prototype,
 )
-from hoistcable.analysis.convergence import convergence_table, point_of
-from hoistcable.analysis.fanout import fan_out_values, format_duration
-from hoistcable.analysis.profile_report import COMFORT_JERK_M_S3, quintic_label
+from hoistcable.analysis.studies.convergence import convergence_table, point_of
+from hoistcable.analysis.studies.profile_report import COMFORT_JERK_M_S3, quintic_label
+from hoistcable.analysis.sweeps.fanout import fan_out_values, format_duration
 from hoistcable.planning.catalog import named_profile
 from hoistcable.planning.metrics import ride_metrics
 from hoistcable.planning.optimal import COMFORT, OptimalResult, OptimizationError, optimize_profile
@@ -316,7 +316,7 @@ class Study:
 
     def prefetch(self, requests: list[tuple[str, dict[str, Any]]]) -> None:
         """Solve the optima ``(solver, options)`` not yet known in parallel through
-        :func:`analysis.fanout.fan_out` (``settings.workers`` processes; below 2, nothing
+        :func:`analysis.sweeps.fanout.fan_out` (``settings.workers`` processes; below 2, nothing
         is done here and each is solved when first asked for)."""
         if self.settings.workers < 2:
             return

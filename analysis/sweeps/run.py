@@ -1,5 +1,5 @@
-"""A design sweep: every point of a spec (:mod:`analysis.sweep_spec`) on dask workers
-(:func:`analysis.fanout.fan_out`), one JSON line per point written as it finishes, a CSV
+"""A design sweep: every point of a spec (:mod:`analysis.sweeps.spec`) on dask workers
+(:func:`analysis.sweeps.fanout.fan_out`), one JSON line per point written as it finishes, a CSV
 table and a plot at the end.
 
 The output folder holds ``points.jsonl`` (every record, appended), ``table.csv`` (one row
@@ -20,8 +20,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from hoistcable.analysis.fanout import Outcome, fan_out
-from hoistcable.analysis.sweep_spec import PROFILE_KINDS, STUDIES, Point, SweepSpec, plan_profile
+from hoistcable.analysis.sweeps.fanout import Outcome, fan_out
+from hoistcable.analysis.sweeps.spec import PROFILE_KINDS, STUDIES, Point, SweepSpec, plan_profile
 from hoistcable.symbolic.errors import ParameterError
 from hoistcable.symbolic.files import write_text_atomic
 

@@ -2,7 +2,7 @@
 ``index.html`` (readable offline, figures beside it), ``summary.json`` (every figure the
 page shows), the model drive's servo tables for each profile and the exported C code.
 
-The sections (:mod:`analysis.sections`) read one :class:`analysis.study.Study`, which
+The sections (:mod:`analysis.report.sections`) read one :class:`analysis.studies.study.Study`, which
 computes every result once; the folder is written after every section is done, whole or
 not at all."""
 
@@ -15,11 +15,11 @@ from typing import Any
 
 import numpy as np
 
-from hoistcable.analysis.fanout import format_duration
-from hoistcable.analysis.page import page
 from hoistcable.analysis.plots import save_figure
-from hoistcable.analysis.sections import SECTIONS, Section
-from hoistcable.analysis.study import Study, StudySettings
+from hoistcable.analysis.report.page import page
+from hoistcable.analysis.report.sections import SECTIONS, Section
+from hoistcable.analysis.studies.study import Study, StudySettings
+from hoistcable.analysis.sweeps.fanout import format_duration
 from hoistcable.symbolic import strict_json
 from hoistcable.symbolic.files import check_writable, write_folder_atomic
 from hoistcable.symbolic.parameters import Case

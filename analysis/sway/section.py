@@ -9,15 +9,15 @@ import html
 from pathlib import Path
 from typing import Any
 
-from hoistcable.analysis.page import table
-from hoistcable.analysis.sway_study import (
+from hoistcable.analysis.report.page import table
+from hoistcable.analysis.sway.study import (
     DEFAULT_BAND,
     DEFAULT_CLEARANCE_M,
     DEFAULT_MODES,
     plot_sway,
     sway_study,
 )
-from hoistcable.analysis.sway_trips import SLOWER_SPEEDS, plot_trips, trip_study
+from hoistcable.analysis.sway.trips import SLOWER_SPEEDS, plot_trips, trip_study
 from hoistcable.symbolic.parameters import Case
 
 __all__ = ["sway_account", "sway_figures", "sway_fragment", "sway_html"]

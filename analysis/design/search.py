@@ -1,7 +1,7 @@
 """The search for the model design that predicts the prototype best (Sec. 4 as an
 optimisation): among the lab's choices (band material and section, l0, car mass, motor
 pulley, gear ratio, motor and the drive's speed) the design that passes every check and
-has the smallest error of an objective (:mod:`analysis.design_objectives`: ε of Eq. 64,
+has the smallest error of an objective (:mod:`analysis.design.objectives`: ε of Eq. 64,
 the gain of an optimal profile, a trip under the building's sway, the first frequency).
 
 The drive's speed is continuous: a servo runs at any working speed of the lab's
@@ -16,9 +16,9 @@ the speeds that pass every check), :data:`REFINE_STEPS` designs each.
 
 Every choice is first screened by the checks (cheap: tensions on a time grid); only
 feasible ones are simulated, every one of them or, above ``max_simulations``, an evenly
-spaced selection, through the sweep engine (:func:`analysis.fanout.fan_out`, one call per
+spaced selection, through the sweep engine (:func:`analysis.sweeps.fanout.fan_out`, one call per
 design). The prototype's references are computed once for all of them. When none is
-feasible, :func:`analysis.design_changes.nearest_feasible` says what change of the lab or
+feasible, :func:`analysis.design.changes.nearest_feasible` says what change of the lab or
 of a design would make one so.
 
 The search simulates on the layered basis (the one whose response converges, see
@@ -40,14 +40,14 @@ from typing import Any
 
 import numpy as np
 
-from hoistcable.analysis.design_checks import (
+from hoistcable.analysis.design.checks import (
     Check,
     ModelDesign,
     check_design,
     design_profile,
     model_system,
 )
-from hoistcable.analysis.design_objectives import (
+from hoistcable.analysis.design.objectives import (
     OBJECTIVES,
     Setting,
     objective,
@@ -55,7 +55,7 @@ from hoistcable.analysis.design_objectives import (
     prepare,
     search_step_s,
 )
-from hoistcable.analysis.fanout import fan_out
+from hoistcable.analysis.sweeps.fanout import fan_out
 from hoistcable.planning.profile import PiecewiseProfile
 from hoistcable.planning.quintic import quintic_for
 from hoistcable.symbolic.errors import ParameterError
@@ -390,7 +390,7 @@ class SearchResult:
 
     ``closest``: the screened designs that fail fewest checks when none passes them all;
     ``nearest``: the smallest changes that would make one feasible
-    (:class:`analysis.design_changes.Change`), each with its score in ``nearest_scores``;
+    (:class:`analysis.design.changes.Change`), each with its score in ``nearest_scores``;
     ``failed``: the simulations that failed, with their error; ``others``: the scores (or
     the error) of the extra designs on every objective; ``cross``: the best design's
     scores on every objective."""
@@ -489,16 +489,16 @@ def optimize_design(
     smallest error of the objective ``objective_name`` (:data:`OBJECTIVES`; ``profile``
     is ``gain``'s optimal profile, default the comfortable optimum).
 
-    The simulations run through :func:`~analysis.fanout.fan_out`: ``workers`` processes
+    The simulations run through :func:`~analysis.sweeps.fanout.fan_out`: ``workers`` processes
     of an embedded cluster (default one per core; 0: one after another in this process)
     or the cluster of ``scheduler``; ``progress`` gets a line per design. ``others``
     (name -> system) are scored on every objective in the same fan-out against the same
     references; with ``cross`` the best design is too. ``prototype``: the prototype's
     quintic run, when there is one (on the search's basis and n); ``references``: those of
-    :func:`~analysis.design_objectives.prepare` for this ``modes``, ``basis`` and
+    :func:`~analysis.design.objectives.prepare` for this ``modes``, ``basis`` and
     ``profile``, when they are computed already. With ``nearest``, when no
     design is feasible, the smallest changes that make one so, each scored."""
-    from hoistcable.analysis.design_changes import nearest_feasible
+    from hoistcable.analysis.design.changes import nearest_feasible
 
     target = objective(objective_name)
     _count("max_simulations", max_simulations, 1)

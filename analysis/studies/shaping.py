@@ -25,10 +25,10 @@ from typing import Any
 
 import numpy as np
 
-from hoistcable.analysis.comparison import compare_model_with_prototype
-from hoistcable.analysis.fanout import fan_out_values
-from hoistcable.analysis.page import fmt, table
-from hoistcable.analysis.profile_report import quintic_label
+from hoistcable.analysis.report.page import fmt, table
+from hoistcable.analysis.studies.comparison import compare_model_with_prototype
+from hoistcable.analysis.studies.profile_report import quintic_label
+from hoistcable.analysis.sweeps.fanout import fan_out_values
 from hoistcable.planning.catalog import named_profile
 from hoistcable.planning.limits import check_count, check_instance
 from hoistcable.planning.metrics import ride_quality
@@ -286,8 +286,8 @@ def shaping_account(
     re-simulated at ``check_modes`` (default 2 ``modes``) through its transition matrix:
     E(T) of the case's disturbance (Eq. 62), its adiabatic part, and the amplification over the
     initial states of the lowest modes. The lab model's ε (Eq. 64) uses ``lab_modes``
-    (default ``modes``) for both systems, as :func:`analysis.comparison` does. The
-    profiles run in parallel through :func:`analysis.fanout.fan_out` (``workers``: default
+    (default ``modes``) for both systems, as :func:`analysis.studies.comparison` does. The
+    profiles run in parallel through :func:`analysis.sweeps.fanout.fan_out` (``workers``: default
     one per core; or a running ``scheduler``).
     """
     check_instance("case", case, Case)

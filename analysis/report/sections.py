@@ -15,23 +15,23 @@ from typing import Any
 
 import matplotlib.pyplot as plt
 
-from hoistcable.analysis.design import (
+from hoistcable.analysis.design.summary import (
     DESIGN_LABELS,
     change_text,
     choice_text,
     design_summary,
     optimization_summary,
 )
-from hoistcable.analysis.frequency_table import frequency_table
-from hoistcable.analysis.page import drive_tables_html, fmt, table
 from hoistcable.analysis.plots import plot_comparison, plot_profiles, plot_tensions
-from hoistcable.analysis.reproduction import build_table
-from hoistcable.analysis.shaping import shaping_account, shaping_figure, shaping_html
-from hoistcable.analysis.study import Study, profile_key
-from hoistcable.analysis.sway_section import sway_account, sway_figures, sway_fragment
-from hoistcable.analysis.tension_study import tension_study
-from hoistcable.analysis.tradeoff import plot_tradeoff
-from hoistcable.analysis.verdicts import case_verdicts, verdicts_html
+from hoistcable.analysis.report.page import drive_tables_html, fmt, table
+from hoistcable.analysis.report.verdicts import case_verdicts, verdicts_html
+from hoistcable.analysis.reproduction.table import build_table
+from hoistcable.analysis.studies.frequency_table import frequency_table
+from hoistcable.analysis.studies.shaping import shaping_account, shaping_figure, shaping_html
+from hoistcable.analysis.studies.study import Study, profile_key
+from hoistcable.analysis.studies.tension_study import tension_study
+from hoistcable.analysis.studies.tradeoff import plot_tradeoff
+from hoistcable.analysis.sway.section import sway_account, sway_figures, sway_fragment
 from hoistcable.planning.catalog import named_profile
 from hoistcable.planning.drive_formats import standard_drive_tables, write_drive_table
 from hoistcable.planning.metrics import ride_metrics

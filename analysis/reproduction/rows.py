@@ -15,10 +15,10 @@ from typing import Any
 
 import numpy as np
 
-from hoistcable.analysis.convergence import DEFAULT_MODES as CONVERGENCE_MODES
-from hoistcable.analysis.frequency_table import frequency_table
-from hoistcable.analysis.reproduction import Inputs, Row, printed_tolerance, register
-from hoistcable.analysis.tension_study import tension_study
+from hoistcable.analysis.reproduction.table import Inputs, Row, printed_tolerance, register
+from hoistcable.analysis.studies.convergence import DEFAULT_MODES as CONVERGENCE_MODES
+from hoistcable.analysis.studies.frequency_table import frequency_table
+from hoistcable.analysis.studies.tension_study import tension_study
 from hoistcable.planning.catalog import named_profile
 from hoistcable.planning.profile import PiecewiseProfile
 from hoistcable.planning.quintic import quintic_for

@@ -12,7 +12,7 @@ from fractions import Fraction
 from typing import TYPE_CHECKING
 
 from hoistcable import __version__
-from hoistcable.analysis import arguments as types
+from hoistcable.analysis.cli import arguments as types
 from hoistcable.planning.catalog import KINDS, TARGETS
 from hoistcable.planning.optimal import OBJECTIVES, OptimizationError
 from hoistcable.planning.scaled import MODEL_VARIANTS
@@ -32,7 +32,7 @@ __all__ = ["main"]
 
 
 def _cmd_design(args: argparse.Namespace) -> int:
-    from hoistcable.analysis.design import (
+    from hoistcable.analysis.design.summary import (
         design_summary,
         format_design,
         format_optimization,
@@ -84,7 +84,7 @@ def _cmd_design(args: argparse.Namespace) -> int:
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    from hoistcable.analysis.reproduction import build_table, format_markdown, format_text
+    from hoistcable.analysis.reproduction.table import build_table, format_markdown, format_text
 
     results = build_table(load_case(args.config))
     if args.json:
@@ -160,7 +160,7 @@ def _profile_from_args(
 
 
 def _cmd_profile(args: argparse.Namespace) -> int:
-    from hoistcable.analysis.profile_report import (
+    from hoistcable.analysis.studies.profile_report import (
         comparison_profiles,
         comparison_rows,
         format_comparison,
@@ -293,7 +293,7 @@ def _cycle(text: str) -> float | str:
 
 
 def _cmd_tension(args: argparse.Namespace) -> int:
-    from hoistcable.analysis.tension_study import tension_study
+    from hoistcable.analysis.studies.tension_study import tension_study
 
     case = load_case(args.config)
     profile = _profile_from_args(args, case)
@@ -401,7 +401,7 @@ def _steps_of(stats: Mapping[str, object]) -> str:
 
 
 def _cmd_frequencies(args: argparse.Namespace) -> int:
-    from hoistcable.analysis.frequency_table import format_frequencies, frequency_table
+    from hoistcable.analysis.studies.frequency_table import format_frequencies, frequency_table
 
     case = load_case(args.config)
     table = frequency_table(
@@ -412,7 +412,7 @@ def _cmd_frequencies(args: argparse.Namespace) -> int:
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
-    from hoistcable.analysis.comparison import compare_model_with_prototype
+    from hoistcable.analysis.studies.comparison import compare_model_with_prototype
 
     case = load_case(args.config)
     if args.plot:
@@ -440,7 +440,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 
 def _cmd_convergence(args: argparse.Namespace) -> int:
-    from hoistcable.analysis.convergence import convergence_study, format_convergence
+    from hoistcable.analysis.studies.convergence import convergence_study, format_convergence
 
     study = convergence_study(
         load_case(args.config),
@@ -465,8 +465,8 @@ def _cmd_export(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from hoistcable.analysis.report import build_report
-    from hoistcable.analysis.study import StudySettings
+    from hoistcable.analysis.report.build import build_report
+    from hoistcable.analysis.studies.study import StudySettings
 
     case = load_case(args.config)
     settings = StudySettings.full_run() if args.full else StudySettings()
@@ -623,8 +623,8 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
 
 
 def _cmd_tradeoff(args: argparse.Namespace) -> int:
-    from hoistcable.analysis.study import StudySettings
-    from hoistcable.analysis.tradeoff import plot_tradeoff, tradeoff
+    from hoistcable.analysis.studies.study import StudySettings
+    from hoistcable.analysis.studies.tradeoff import plot_tradeoff, tradeoff
 
     case = load_case(args.config)
     if args.plot:
@@ -669,8 +669,8 @@ def _cmd_tradeoff(args: argparse.Namespace) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from hoistcable.analysis.sweep import run_sweep
-    from hoistcable.analysis.sweep_spec import load_spec
+    from hoistcable.analysis.sweeps.run import run_sweep
+    from hoistcable.analysis.sweeps.spec import load_spec
 
     spec = load_spec(args.spec)
     if args.workers is not None and args.scheduler is not None:
@@ -702,7 +702,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _cmd_sway(args: argparse.Namespace) -> int:
-    from hoistcable.analysis.sway_study import format_sway, plot_sway, sway_study
+    from hoistcable.analysis.sway.study import format_sway, plot_sway, sway_study
     from hoistcable.symbolic.building import narrow_band_sway
 
     if args.plot:
@@ -752,7 +752,7 @@ def _cmd_sway(args: argparse.Namespace) -> int:
     )
     trips = None
     if args.trip:
-        from hoistcable.analysis.sway_trips import trip_study
+        from hoistcable.analysis.sway.trips import trip_study
 
         if args.trip_plot:
             check_writable(args.trip_plot, force=args.force)
@@ -762,7 +762,7 @@ def _cmd_sway(args: argparse.Namespace) -> int:
     if args.plot:
         save_figure(plot_sway(study), args.plot, force=args.force)
     if trips and args.trip_plot:
-        from hoistcable.analysis.sway_trips import plot_trips
+        from hoistcable.analysis.sway.trips import plot_trips
 
         save_figure(plot_trips(trips), args.trip_plot, force=args.force)
     if args.json:
@@ -773,7 +773,7 @@ def _cmd_sway(args: argparse.Namespace) -> int:
     else:
         print(format_sway(study))
         if trips:
-            from hoistcable.analysis.sway_trips import format_trips
+            from hoistcable.analysis.sway.trips import format_trips
 
             print(format_trips(trips))
     return 0
@@ -814,8 +814,8 @@ def _parser() -> argparse.ArgumentParser:
         p.set_defaults(run=run)
         return p
 
-    from hoistcable.analysis.design_objectives import OBJECTIVES as DESIGN_OBJECTIVES
-    from hoistcable.analysis.design_search import SEARCH_MODES, SPEED_SAMPLES
+    from hoistcable.analysis.design.objectives import OBJECTIVES as DESIGN_OBJECTIVES
+    from hoistcable.analysis.design.search import SEARCH_MODES, SPEED_SAMPLES
 
     p = command(
         "design",
@@ -1224,7 +1224,7 @@ def _parser() -> argparse.ArgumentParser:
         "last), reports it as not converged and exits with status 3.\n\n" + EXIT_STATUSES
     )
 
-    from hoistcable.analysis.study import StudySettings
+    from hoistcable.analysis.studies.study import StudySettings
 
     study = StudySettings()
     p = command(
@@ -1339,7 +1339,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("-o", "--output", required=True, metavar="FILE")
 
-    from hoistcable.analysis.sway_study import DEFAULT_BAND, DEFAULT_CLEARANCE_M, DEFAULT_MODES
+    from hoistcable.analysis.sway.study import DEFAULT_BAND, DEFAULT_CLEARANCE_M, DEFAULT_MODES
     from hoistcable.symbolic.building import MODE_SHAPES
 
     p = command(

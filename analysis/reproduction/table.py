@@ -20,7 +20,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from decimal import Decimal
 
-from hoistcable.analysis.comparison import Comparison, compare_model_with_prototype
+from hoistcable.analysis.studies.comparison import Comparison, compare_model_with_prototype
 from hoistcable.symbolic.parameters import Case
 
 __all__ = [
@@ -64,7 +64,7 @@ class Inputs:
 
 def inputs_for(case: Case, comparison: ComparisonSource | None = None) -> Inputs:
     """The inputs of a table for ``case``; ``comparison(modes)`` defaults to
-    :func:`~analysis.comparison.compare_model_with_prototype` of the case, and each number of
+    :func:`~analysis.studies.comparison.compare_model_with_prototype` of the case, and each number of
     modes is computed at most once."""
     if comparison is None:
 
@@ -152,7 +152,7 @@ def register(section: Callable[[], Iterable[Row]]) -> Callable[[], Iterable[Row]
 
 def all_rows() -> list[Row]:
     """Every registered row, in the order of the paper."""
-    import hoistcable.analysis.reproduction_rows  # noqa: F401  (registers the rows)
+    import hoistcable.analysis.reproduction.rows  # noqa: F401  (registers the rows)
 
     return [row for section in _SECTIONS for row in section()]
 
@@ -192,9 +192,9 @@ def build_table(
 ) -> list[RowResult]:
     """Evaluate every row (or the given ones) for ``case``.
 
-    ``comparison(modes)`` gives the Fig. 6 comparison (:class:`~analysis.comparison.Comparison`)
+    ``comparison(modes)`` gives the Fig. 6 comparison (:class:`~analysis.studies.comparison.Comparison`)
     at ``modes`` modes for the rows that need one; by default it is computed by
-    :func:`~analysis.comparison.compare_model_with_prototype`, once per number of modes. A
+    :func:`~analysis.studies.comparison.compare_model_with_prototype`, once per number of modes. A
     caller that already has the comparisons passes them here so that they are not computed
     again.
     """

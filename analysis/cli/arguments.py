@@ -1,6 +1,6 @@
 """What the command line accepts: argument types with their bounds and reasons, a parser
 that reports every error in one line, the checks of all outputs before any work starts,
-and the handling of signals and closed pipes. ``analysis.cli`` only declares the options
+and the handling of signals and closed pipes. ``analysis.cli.commands`` only declares the options
 and runs the commands."""
 
 from __future__ import annotations
@@ -186,7 +186,7 @@ class OneLineParser(argparse.ArgumentParser):
 
 _OUTPUTS = (("output", "--output"), ("plot", "--plot"))
 _FOLDER_COMMANDS = ("export", "run")
-# a sweep's folder is resumed, not replaced: the sweep checks it itself (analysis/sweep.py)
+# a sweep's folder is resumed, not replaced: the sweep checks it itself (analysis/sweeps/run.py)
 _OWN_OUTPUT_COMMANDS = ("sweep",)
 
 

@@ -173,7 +173,7 @@ def trip_study(
     optimal_options: dict | None = None,
 ) -> TripStudy:
     """The trips of :func:`trip_profiles` under the harmonic sway of ``study`` (a
-    :class:`analysis.sway_study.SwayStudy`: its target, building, sway, ζ, modes and
+    :class:`analysis.sway.study.SwayStudy`: its target, building, sway, ζ, modes and
     basis); ``optimal`` adds :func:`planning.optimal.optimize_profile`'s final-energy
     optimum of the target's cable (``optimal_options`` passed on)."""
     from hoistcable.planning.catalog import named_profile

@@ -19,8 +19,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from hoistcable.analysis.design_checks import CHECKS, Check, ModelDesign, check_design
-from hoistcable.analysis.design_search import DesignChoice, boundary, distance_to_feasible
+from hoistcable.analysis.design.checks import CHECKS, Check, ModelDesign, check_design
+from hoistcable.analysis.design.search import DesignChoice, boundary, distance_to_feasible
 from hoistcable.symbolic.errors import ParameterError
 from hoistcable.symbolic.lab import Lab
 

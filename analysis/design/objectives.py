@@ -28,12 +28,12 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from hoistcable.analysis.comparison import (
+from hoistcable.analysis.design.checks import design_profile
+from hoistcable.analysis.studies.comparison import (
     compare_with_prototype_result,
     energy_error_percent,
     simulate_prototype,
 )
-from hoistcable.analysis.design_checks import design_profile
 from hoistcable.planning.motion import car_motion
 from hoistcable.planning.optimal import COMFORT, optimize_profile
 from hoistcable.planning.profile import PiecewiseProfile

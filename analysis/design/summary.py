@@ -1,7 +1,7 @@
 """The model-design study of Sec. 4: pi groups side by side, the fully scaled design
 (Eqs. 11-13) and the practical design from the drive speed (Eq. 14), each with the lab's
-verdict (:mod:`analysis.design_checks`), and on request the optimised design
-(:mod:`analysis.design_search`)."""
+verdict (:mod:`analysis.design.checks`), and on request the optimised design
+(:mod:`analysis.design.search`)."""
 
 from __future__ import annotations
 
@@ -9,15 +9,15 @@ from collections.abc import Callable
 from dataclasses import asdict
 from typing import Any
 
-from hoistcable.analysis.design_checks import (
+from hoistcable.analysis.design.checks import (
     ModelDesign,
     check_design,
     design_from_case_model,
     model_system,
 )
-from hoistcable.analysis.design_objectives import OBJECTIVES, Setting
-from hoistcable.analysis.design_objectives import objective as objective_by_name
-from hoistcable.analysis.design_search import (
+from hoistcable.analysis.design.objectives import OBJECTIVES, Setting
+from hoistcable.analysis.design.objectives import objective as objective_by_name
+from hoistcable.analysis.design.search import (
     SEARCH_BASIS,
     SEARCH_MODES,
     SPEED_SAMPLES,
@@ -289,7 +289,7 @@ def optimization_summary(
     progress: Callable[[str], None] | None = None,
 ) -> dict[str, Any]:
     """``design --optimize``: the search of :func:`optimize_design` for ``objective``
-    (:data:`~analysis.design_objectives.OBJECTIVES`; ``profile``: gain's optimal profile,
+    (:data:`~analysis.design.objectives.OBJECTIVES`; ``profile``: gain's optimal profile,
     default the comfortable optimum; ``modes`` default :data:`SEARCH_MODES` of ``basis``),
     the best design with its score, checks, pi groups, the one-at-a-time study of its
     mismatches and its errors on every other objective, beside those of the case's [model]

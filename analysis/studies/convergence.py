@@ -9,8 +9,8 @@ from typing import Any
 
 import numpy as np
 
-from hoistcable.analysis.comparison import Comparison, compare_model_with_prototype
-from hoistcable.analysis.fanout import fan_out_values
+from hoistcable.analysis.studies.comparison import Comparison, compare_model_with_prototype
+from hoistcable.analysis.sweeps.fanout import fan_out_values
 from hoistcable.symbolic.parameters import Case
 
 __all__ = [
@@ -64,7 +64,7 @@ def convergence_study(
     scheduler: str | None = None,
 ) -> dict[str, Any]:
     """Run the Fig. 6 comparison for every n, in parallel through
-    :func:`analysis.fanout.fan_out` (``workers``: default one per core; or a running
+    :func:`analysis.sweeps.fanout.fan_out` (``workers``: default one per core; or a running
     ``scheduler``); report each output's relative difference to the largest n, and at
     which n each output is first within 1 % of it."""
     tasks = [

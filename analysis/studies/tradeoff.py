@@ -1,5 +1,5 @@
 """Flight time against residual vibration: ``hoistcable tradeoff``, a view of the study's
-front (:meth:`analysis.study.Study.front`, the report's front section): the quintic over β,
+front (:meth:`analysis.studies.study.Study.front`, the report's front section): the quintic over β,
 ruckig over its jerk limit, and at each flight time the comfortable and the structured
 optimum (with ``full``, the free one), every point's residual energy E(T) by the one
 yardstick (:func:`planning.yardstick.residual_energy`) on the settings' basis and n, so that
@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from hoistcable.analysis.study import Study, StudySettings
+from hoistcable.analysis.studies.study import Study, StudySettings
 from hoistcable.planning.limits import check_instance
 from hoistcable.symbolic.parameters import Case
 

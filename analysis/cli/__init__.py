@@ -1,0 +1,3 @@
+"""The command line: ``hoistcable COMMAND``, its parser and the argument types."""
+
+__all__: list[str] = []

@@ -1,0 +1,3 @@
+"""The scaled model's design: pi groups, the lab's checks and the search over the lab."""
+
+__all__: list[str] = []
