@@ -81,6 +81,8 @@ def test_the_wheel_installs_the_layers_inside_hoistcable(tmp_path):
     tops = {name.split("/")[0] for name in names}
     assert {t for t in tops if not t.endswith((".dist-info", ".data"))} == {"hoistcable"}
     for layer in FORBIDDEN:
-        assert f"hoistcable/{layer}/__init__.py" in names
+        # every module of the layer's folder and its sub-packages, none left out
+        for path in (ROOT / layer).rglob("*.py"):
+            assert f"hoistcable/{path.relative_to(ROOT).as_posix()}" in names, path
     assert "hoistcable/symbolic/data/prototype.toml" in names
     assert "hoistcable/__main__.py" in names
