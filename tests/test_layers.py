@@ -3,6 +3,7 @@ one installed package that holds the layers."""
 
 import ast
 import importlib.metadata
+import shutil
 import subprocess
 import sys
 import zipfile
@@ -60,7 +61,16 @@ def test_the_installed_distribution_has_one_top_level_package():
 @pytest.mark.slow
 def test_the_wheel_installs_the_layers_inside_hoistcable(tmp_path):
     # what `pip install .` puts into an environment: every file of the wheel lies under
-    # hoistcable/ (or its metadata), the three layers and the built-in cases among them
+    # hoistcable/ (or its metadata), the three layers and the built-in cases among them;
+    # built from a copy of the sources, since setuptools would reuse a stale build/ folder
+    source = tmp_path / "source"
+    top = {".venv", ".git", "build", "report", "hoistcable.egg-info"}
+
+    def ignore(folder: str, names: list[str]) -> set[str]:
+        skip = top if Path(folder) == ROOT else set()
+        return {name for name in names if name in skip or name == "__pycache__"}
+
+    shutil.copytree(ROOT, source, ignore=ignore)
     subprocess.run(
         [
             sys.executable,
@@ -71,7 +81,7 @@ def test_the_wheel_installs_the_layers_inside_hoistcable(tmp_path):
             "--no-deps",
             "-w",
             str(tmp_path),
-            str(ROOT),
+            str(source),
         ],
         check=True,
         capture_output=True,
