@@ -82,6 +82,7 @@ __all__ = [
     "TENSION_LAWS",
     "CableModel",
     "ModalIntegrals",
+    "end_force_of",
     "gauss_next",
     "gauss_step_of_coefficients",
     "initial_state",
@@ -475,25 +476,10 @@ class CableModel:
         """f of the module docstring: the force per unit ρ of the moving ends on the
         remainder's coordinates (CasADi), ends = :data:`END_INPUTS`."""
         c = self.coefficients(motion[0], motion[1], motion[2]) if c is None else c
-        k = dict(zip([name for name, _, _ in COEFFICIENTS], c, strict=True))
-        P = {name: ca.DM(value) for name, value in self.shift_projections.items()}
-        total = 0
-        for j in range(2):
-            u, u_dot, u_ddot = ends[3 * j], ends[3 * j + 1], ends[3 * j + 2]
-            col = {name: value[:, j] for name, value in P.items()}
-            quarter = k["G"] ** 2 / 4
-            total = total + (
-                u_ddot * col["P0"]
-                + u_dot * k["G"] * col["P1"]
-                + u
-                * (
-                    quarter * col["P2"]
-                    + (k["H"] - quarter) * col["P1"]
-                    - k["D"] * col["Q0"]
-                    - k["E"] * (col["Q1"] - col["R"])
-                )
-            )
-        return -ca.sqrt(motion[0]) * total
+        P = self.shift_projections
+        columns = {name: ca.DM(P[name]) for name in ("P0", "P1", "P2", "Q0")}
+        columns["Q1R"] = ca.DM(P["Q1"] - P["R"])
+        return ca.sqrt(motion[0]) * end_force_of(c, columns, ends)
 
     # -- modal damping ------------------------------------------------------------------
     def rest_stiffness(self, length_m: float, *, tension_N: float | None = None) -> np.ndarray:
@@ -787,6 +773,30 @@ class CableModel:
         and the mass is ρ I."""
         omega2, vectors = np.linalg.eigh(self.rest_stiffness(length_m, tension_N=tension_N))
         return np.sqrt(np.abs(omega2)) / (2 * np.pi), vectors
+
+
+def end_force_of(c: list, columns: dict[str, Any], ends: Any) -> Any:
+    """f / √l of the module docstring from the coefficients ``c`` (the order of
+    :data:`COEFFICIENTS`) and the projections ``columns`` P0, P1, P2, Q0 and Q1R = Q1 − R
+    (one column per end) in any coordinates: the model's, or a reduced model's Φᵀ P."""
+    k = dict(zip([name for name, _, _ in COEFFICIENTS], c, strict=True))
+    quarter = k["G"] ** 2 / 4
+    total = 0
+    for j in range(2):
+        u, u_dot, u_ddot = ends[3 * j], ends[3 * j + 1], ends[3 * j + 2]
+        col = {name: value[:, j] for name, value in columns.items()}
+        total = total + (
+            u_ddot * col["P0"]
+            + u_dot * k["G"] * col["P1"]
+            + u
+            * (
+                quarter * col["P2"]
+                + (k["H"] - quarter) * col["P1"]
+                - k["D"] * col["Q0"]
+                - k["E"] * col["Q1R"]
+            )
+        )
+    return -total
 
 
 @functools.lru_cache(maxsize=32)

@@ -13,6 +13,7 @@ the two registries.
 
 from __future__ import annotations
 
+import dataclasses
 import re
 import time
 from collections.abc import Callable
@@ -44,6 +45,7 @@ __all__ = [
     "Gauss",
     "Integration",
     "Method",
+    "ReducedCvodes",
     "RightHandSide",
     "Settings",
     "Trip",
@@ -105,6 +107,7 @@ class Settings:
     max_num_steps: int = 1_000_000
     backend: str | None = None
     step_s: float | None = None
+    reduced_modes: int | None = None
 
 
 @dataclass(frozen=True)
@@ -117,6 +120,7 @@ class Integration:
     status: int
     message: str
     stats: dict[str, Any] = field(default_factory=dict)
+    energy_J: np.ndarray | None = None  # a method's own energy of the states (Eq. 61)
 
 
 def _finished(method: Method, trip: Trip, states: np.ndarray, stats: dict) -> Integration:
@@ -204,6 +208,7 @@ class Method:
     damping: bool = True
     backends: tuple[str, ...] = ()
     options: tuple[str, ...] = ()
+    error_control: bool = True  # its step is chosen to meet rtol and atol
 
     def integrate(self, trip: Trip, settings: Settings) -> Integration:
         raise NotImplementedError
@@ -379,6 +384,7 @@ class Gauss(Method):
     name = "gauss"
     label = "the Gauss method"
     stiff = True
+    error_control = False
     options = ("step_s",)
 
     def integrate(self, trip: Trip, settings: Settings) -> Integration:
@@ -413,6 +419,92 @@ class Gauss(Method):
         return _finished(self, trip, states, stats)
 
 
+# the reduced right-hand side and its Jacobian (CVODES asks for it at set-up) are long
+# straight-line code: -O1 compiles them in seconds where -O2 takes a minute
+_REDUCED_FLAGS = ("-O1",)
+
+
+class ReducedCvodes(Method):
+    """CVODES (Adams, functional iteration, error control by ``rtol`` and ``atol``) on the
+    model's lowest ``reduced_modes`` frozen modes (:mod:`symbolic.reduced`; default
+    :data:`~symbolic.reduced.DEFAULT_REDUCED_MODES`), its right-hand side compiled to C
+    once per model and cached on disk; the states are lifted back to the model's
+    coordinates on the output grid. Without the stiff modes the step is set by the kept
+    ones, so it integrates the stiff layered basis under error control."""
+
+    name = "reduced"
+    label = "CVODES (Adams) on the reduced model"
+    stiff = True
+    options = ("rtol", "atol", "max_num_steps", "reduced_modes")
+
+    def integrate(self, trip: Trip, settings: Settings) -> Integration:
+        from hoistcable.symbolic.reduced import reduced_model
+
+        model, grid = trip.model, trip.grid
+        reduced = reduced_model(model, settings.reduced_modes)
+        lengths, rates, _ = motion_on_grid(trip.motion, grid)
+        lo, hi = reduced.range_m
+        if lengths.min() < lo or lengths.max() > hi:
+            raise ParameterError(
+                "motion",
+                f"l from {lengths.min():.6g} to {lengths.max():.6g} m",
+                f"must stay within {lo:.6g}..{hi:.6g} m, the reduced model's tables "
+                "(the system's travel and 5 % beyond)",
+            )
+        start = reduced.project(trip.x0, float(lengths[0]), float(rates[0]))
+        t = ca.MX.sym("t")
+        x = ca.MX.sym("x", 2 * reduced.m)
+        motion = ca.vertcat(*trip.motion(t))
+        if trip.ends is None:
+            built = reduced.rhs
+            kernel = compiled(built, flags=_REDUCED_FLAGS)
+            ode = kernel(x, motion)
+        else:
+            built = reduced.rhs_with_ends
+            kernel = compiled(built, flags=_REDUCED_FLAGS)
+            ode = kernel(x, motion, ca.vertcat(*_outputs(trip.ends(t))))
+        options = {
+            "abstol": settings.atol,
+            "reltol": settings.rtol,
+            "max_num_steps": settings.max_num_steps,
+            "linear_multistep_method": "adams",
+            "nonlinear_solver_iteration": "functional",
+            "disable_internal_warnings": True,
+        }
+        integrator = ca.integrator(
+            "reduced", "cvodes", {"x": x, "t": t, "ode": ode}, float(grid[0]), grid[1:], options
+        )
+        stats: dict[str, Any] = {
+            "reduced_modes": reduced.m,
+            "error_control": True,
+            "initial_energy_left_out": start.left_out_fraction,
+            "compiled": kernel is not built,
+        }
+        started = time.perf_counter()
+        try:
+            out = integrator(x0=start.state)
+        except RuntimeError as error:
+            states = np.full((trip.x0.size, grid.size), np.nan)
+            states[:, 0] = trip.x0
+            stats.update(wall_time_s=time.perf_counter() - started, method=self.name)
+            message = (
+                f"{self.label} failed for the {model.system.name} at m = {reduced.m}: "
+                f"{_cvodes_failure(str(error), settings)} (the states after the start are "
+                "not known)"
+            )
+            return Integration(states, FAILED, message, stats)
+        reduced_states = np.hstack([start.state[:, None], np.asarray(out["xf"])])
+        states = reduced.lift(reduced_states, lengths, rates)
+        stats["wall_time_s"] = time.perf_counter() - started
+        stats.update(
+            {k: v for k, v in integrator.stats().items() if k in ("nsteps", "nfevals", "netfails")}
+        )
+        result = _finished(self, trip, states, stats)
+        motion = np.vstack(motion_on_grid(trip.motion, grid))
+        energy = reduced.energy_J(reduced_states, motion)
+        return dataclasses.replace(result, energy_J=energy)
+
+
 # name -> method; a new integrator is one entry
 METHODS: dict[str, Method] = {
     method.name: method
@@ -420,6 +512,7 @@ METHODS: dict[str, Method] = {
         Cvodes("adams", "CVODES (Adams)", "adams", "functional"),
         Cvodes("bdf", "CVODES (BDF)", "bdf", "newton"),
         Gauss(),
+        ReducedCvodes(),
     )
 }
 

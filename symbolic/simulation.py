@@ -207,6 +207,7 @@ def simulate(
     max_num_steps: int = 1_000_000,
     backend: str | None = None,
     step_s: float | None = None,
+    reduced_modes: int | None = None,
     ends: ca.Function | None = None,
     check: bool = False,
 ) -> SimulationResult:
@@ -268,7 +269,13 @@ def simulate(
     if method not in METHODS:
         raise ParameterError("method", method, "must be one of " + ", ".join(METHODS))
     integrator = METHODS[method]
-    given = {"atol": atol, "iteration": iteration, "backend": backend, "step_s": step_s}
+    given = {
+        "atol": atol,
+        "iteration": iteration,
+        "backend": backend,
+        "step_s": step_s,
+        "reduced_modes": reduced_modes,
+    }
     for name, value in given.items():
         if value is not None and name not in integrator.options:
             takers = [key for key, m in METHODS.items() if name in m.options]
@@ -300,7 +307,7 @@ def simulate(
     x0 = model.initial_state(float(l_grid[0]), -float(ld_grid[0]), shape, initial_velocity)
     scale = float(np.max(np.abs(x0[:n]))) or 1.0
     atol = 1e-2 * rtol * scale if atol is None else atol
-    settings = Settings(rtol, atol, iteration, max_num_steps, backend, step_s)
+    settings = Settings(rtol, atol, iteration, max_num_steps, backend, step_s, reduced_modes)
     run = integrator.integrate(Trip(model, motion, grid, x0, ends), settings)
 
     states = run.states
@@ -308,7 +315,9 @@ def simulate(
         grid
     )
     motion_grid = np.vstack([l_grid, ld_grid, ldd_grid])
-    if end_grid is None:
+    if end_grid is None and run.energy_J is not None:
+        energy = run.energy_J
+    elif end_grid is None:
         energy = np.asarray(model.energy.map(grid.size)(states, motion_grid)).ravel()
     else:
         energy = whole_field_energy(model, states, motion_grid, end_grid, T0a_grid)

@@ -54,14 +54,13 @@ def _exact_string(n: int, c: float, v: float, L0: float):
     return y, y_t
 
 
-@pytest.mark.parametrize("speed_ratio", [0.1, 0.3, -0.1, -0.3])
-@pytest.mark.parametrize("mode", [1, 3])
-def test_constant_speed_string_matches_the_exact_solution(speed_ratio, mode):
-    # c = 1 m/s (T = ρ = 1); the length changes by a factor 3 (growing or shrinking)
+def string_error(speed_ratio: float, mode: int, **options) -> float:
+    """The largest error of the simulated constant-speed string against the exact y_n,
+    relative to its amplitude: c = 1 m/s (T = ρ = 1), 48 sine functions, the length
+    changing by a factor 3 (growing or shrinking); ``options`` go to simulate."""
     c, L0 = 1.0, 1.0
     v = speed_ratio * c
     L_end = 3 * L0 if v > 0 else L0 / 3
-    end = (L_end - L0) / v
     system = _string_system(max(L0, L_end))
     model = CableModel(
         system, 48, "sine", tension="constant", tension_N=1.0, bending_stiffness_N_m2=0.0
@@ -72,20 +71,27 @@ def test_constant_speed_string_matches_the_exact_solution(speed_ratio, mode):
     result = simulate(
         model,
         motion,
-        end,
+        (L_end - L0) / v,
         intervals=200,
         initial_displacement=lambda xi: y(xi * L0, 0.0),
         initial_velocity=lambda xi: y_t(xi * L0, 0.0),
         rtol=1e-10,
-        backend="mx",
+        check=True,
+        **options,
     )
     xi = np.linspace(0, 1, 101)
     got = result.field(xi)
     want = y(xi[None, :] * result.length_m[:, None], result.time_s[:, None])
+    return float(np.max(np.abs(got - want)) / np.max(np.abs(want)))
+
+
+@pytest.mark.parametrize("speed_ratio", [0.1, 0.3, -0.1, -0.3])
+@pytest.mark.parametrize("mode", [1, 3])
+def test_constant_speed_string_matches_the_exact_solution(speed_ratio, mode):
     # The sine series of y_n converges like i^-3 (y_xx ≠ 0 at the moving end), so 48
     # terms leave about 1e-4 of the amplitude (2 everywhere); 5e-3 allows for the
     # steepening of mode 3 at the short end of a shrinking run.
-    assert np.max(np.abs(got - want)) / np.max(np.abs(want)) < 5e-3
+    assert string_error(speed_ratio, mode, backend="mx") < 5e-3
 
 
 @pytest.mark.parametrize("target", ["prototype", "model"])

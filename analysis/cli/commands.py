@@ -132,7 +132,7 @@ def _given(args: argparse.Namespace, names: Mapping[str, str]) -> dict[str, str]
 # the simulator's and the cable model's names of what simulate and compare take as options
 _SIMULATION_OPTIONS = {
     k: f"--{k}" for k in ("modes", "basis", "intervals", "rtol", "method", "backend")
-}
+} | {"reduced_modes": "--reduced-modes"}
 
 
 def _warn(text: str) -> None:
@@ -343,6 +343,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
             rtol=args.rtol,
             backend=args.backend,
             method=args.method,
+            reduced_modes=args.reduced_modes,
             check=True,
         )
     if args.output:
@@ -374,19 +375,27 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         "peak_particle_displacement_m": float(abs(result.particle_displacement_m).max()),
         "particle_offset_m": result.particle_offset_m,
         "backend": result.stats.get("backend"),
-        "stats": result.stats,
+        "reduced_modes": result.stats.get("reduced_modes"),
+        "stats": {**result.stats, "error_control": METHODS[result.stats["method"]].error_control},
     }
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
         print(
-            f"{args.target}, n = {args.modes}: energy {summary['energy_start_J']:.5g} J -> "
+            f"{args.target}, n = {args.modes}{_reduced_to(result.stats)}: energy "
+            f"{summary['energy_start_J']:.5g} J -> "
             f"{summary['energy_end_J']:.5g} J (max {summary['energy_max_J']:.5g} J); peak displacement "
             f"of the particle {result.particle_offset_m:g} m above the car "
             f"{summary['peak_particle_displacement_m']:.4g} m; {result.stats['nsteps']} "
             f"{_steps_of(result.stats)}, {result.stats['wall_time_s']:.2f} s"
         )
     return 0
+
+
+def _reduced_to(stats: Mapping[str, object]) -> str:
+    """ ", reduced to its lowest m frozen modes" for a run of the reduced method."""
+    m = stats.get("reduced_modes")
+    return "" if m is None else f", reduced to its lowest {m} frozen modes"
 
 
 def _steps_of(stats: Mapping[str, object]) -> str:
@@ -1001,6 +1010,14 @@ def _parser() -> argparse.ArgumentParser:
         help="CVODES's right-hand side: "
         + ", ".join(f"{name} ({rhs.description})" for name, rhs in RIGHT_HAND_SIDES.items())
         + "; default: the first that can run the model",
+    )
+    p.add_argument(
+        "--reduced-modes",
+        type=types.modes("--reduced-modes"),
+        default=None,
+        metavar="M",
+        help="frozen modes the reduced method keeps of the --modes model (default 12; "
+        "at most --modes)",
     )
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("-o", "--output", metavar="FILE.csv", help="write the response as CSV")

@@ -1,0 +1,432 @@
+"""The cable model in its lowest frozen modes: the converged (stiff) model without its
+stiff modes, for an integrator under error control, an explicit step and a fast NLP.
+
+The parent is a :class:`~symbolic.cable.CableModel` of n functions (any basis, target,
+tension law, damping). At a frozen length l its rest stiffness K0(l) = c_E E + c_D D + c_F F
+(Eq. 58 at l̇ = l̈ = 0, :meth:`CableModel.rest_stiffness`) is symmetric, with eigenvalues
+λ_1 < ... < λ_n (the frozen ω²) and orthonormal vectors V(l). The reduced model keeps the
+first m, Φ(l) = V[:, :m], and q = Φ(l) η. With Φ' = dΦ/dl,
+
+    q̇ = Φ η̇ + l̇ Φ' η,    q̈ = Φ η̈ + 2 l̇ Φ' η̇ + l̈ Φ' η + l̇² Φ'' η.
+
+Eq. (58) with the moving ends' force f and the modal damping C = 2ζ K0^(1/2),
+q̈ = −c_G A q̇ − K q + f − C (q̇ − g Δu̇), projected on Φᵀ (ΦᵀΦ = I, ΦᵀC = 2ζ Ω Φᵀ):
+
+    η̈ = −l̇ G1 η̇ − [Λ + l̈ L1 + l̇² L2] η + Φᵀ f − 2ζ Ω (η̇ + l̇ W η − Φᵀg Δu̇),
+
+where W = ΦᵀΦ' (antisymmetric), K = K0 + l̈ K1 + (l̇/l)² K2 with
+K1 = A/l − E/l + (∂T0a/∂l̈) D/(ρ l²) and K2 = −A + I/4 − C (T0a is linear in l̈ for every
+tension law; the build checks it), and
+
+    G1 = (2/l) ΦᵀAΦ + 2W,   L1 = ΦᵀK1Φ + W,
+    L2 = ΦᵀK2Φ / l² + (2/l) ΦᵀAΦ' + ΦᵀΦ'',   ΦᵀΦ'' = W' − Φ'ᵀΦ'.
+
+Φ' comes from the eigenvector-derivative formula over all n modes of the parent,
+Φ'_j = Σ_{k≠j} v_k (v_kᵀ K0' v_j) / (λ_j − λ_k), K0' = dK0/dl. The matrices above (not Φ)
+are tabulated in l (:mod:`symbolic.chebyshev`, C-infinity, so IPOPT's Hessians and the
+generated C see one polynomial), the signs of the vectors fixed by their overlap with
+sin(jπξ). Φ and Φ' are tabulated apart, only to lift η back to q for the outputs.
+
+The reduction leaves out the part of a state outside span Φ: a starting state is projected,
+η = Φᵀq, η̇ = Φᵀq̇ − l̇ W η, and the energy it leaves out is reported
+(:meth:`ReducedModel.project`). The modes above the m-th hold little of a trip's energy;
+how little, and what the reduction costs in displacement and energy, is measured in
+``benchmarks/RESULTS.md``.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from hoistcable.symbolic.cable import CableModel, end_force_of
+from hoistcable.symbolic.chebyshev import ChebyshevTable, fit_chebyshev
+from hoistcable.symbolic.errors import ParameterError
+
+__all__ = ["DEFAULT_REDUCED_MODES", "ReducedModel", "reduced_model"]
+
+# m by target, chosen by measurement (benchmarks/RESULTS.md, the reduced model's accuracy)
+DEFAULT_REDUCED_MODES = {"prototype": 12, "model": 12}
+_LENGTH_MARGIN = 0.05  # the tables cover the system's travel and 5 % beyond each end
+_NODES = 64
+# where a block's series is cut, relative to its largest coefficient, and its highest
+# degree: the layered basis gives the frozen frequencies to about 1e-8 and ΦᵀΦ' to about
+# 1e-6 of its largest entry, so finer tables would fit the basis's error (and cost more)
+_CUT = 1e-6
+_MAX_DEGREE = 24
+# the energy's and the lift's tables are evaluated on the output grid only: as fine as the
+# basis allows
+_ENERGY_CUT = 1e-10
+
+
+def _shapes(m: int, n: int, ends: bool, damped: bool) -> dict[str, tuple[int, ...]]:
+    """The tabulated quantities of the right-hand side and their shapes, in table order."""
+    shapes: dict[str, tuple[int, ...]] = {
+        "lam": (m,),
+        "G1": (m, m),
+        "L1": (m, m),
+        "L2": (m, m),
+        "W": (m, m),
+        "tension": (2,),
+    }
+    if ends:
+        shapes.update({k: (m, 2) for k in ("P0", "P1", "P2", "Q0", "Q1R")})
+    if damped:
+        shapes.update({"omega": (m,), "Phig": (m,)})
+    return shapes
+
+
+@dataclass(frozen=True)
+class Projection:
+    """A full state projected on the kept modes: the reduced state (η, η̇) and the energy
+    [J] of the full state and of the part the reduction keeps."""
+
+    state: np.ndarray
+    energy_J: float
+    kept_energy_J: float
+
+    @property
+    def left_out_fraction(self) -> float:
+        """The fraction of the energy outside the kept modes (0 when there is none)."""
+        return (self.energy_J - self.kept_energy_J) / self.energy_J if self.energy_J else 0.0
+
+
+class ReducedModel:
+    """The m lowest frozen modes of ``parent`` over its system's travel (module docstring).
+
+    ``ReducedModel(parent, m)``; ``m`` at most the parent's n. The tables are built once,
+    at 64 Chebyshev nodes in l; :attr:`table_error` is their largest relative error at the
+    midpoints between the nodes. Build it with :func:`reduced_model` to share it."""
+
+    def __init__(self, parent: CableModel, modes: int) -> None:
+        if not isinstance(modes, int) or not 1 <= modes <= parent.n:
+            raise ParameterError(
+                "reduced_modes", modes, f"must be an integer in [1, {parent.n}], the parent's n"
+            )
+        self.parent = parent
+        self.m = modes
+        self.n = parent.n
+        e = parent.system.elevator
+        lo = (1 - _LENGTH_MARGIN) * min(e.initial_length_m, e.final_length_m)
+        hi = (1 + _LENGTH_MARGIN) * max(e.initial_length_m, e.final_length_m)
+        self.range_m = (float(lo), float(hi))
+        self._check_tension_law()
+        xi, w = parent.basis.nodes, parent.basis.weights
+        psi = parent.basis.evaluate(xi, 0)
+        # the sign reference of mode j: √2 sin(jπξ) in the parent's coordinates
+        j = np.arange(1, modes + 1)
+        self._reference = psi.T @ (w[:, None] * np.sqrt(2) * np.sin(np.pi * np.outer(xi, j)))
+
+    # -- the tables --------------------------------------------------------------------
+    def _check_tension_law(self) -> None:
+        lo, hi = self.range_m
+        for l in (lo, hi):
+            T = [float(self.parent.top_of_car_tension(l, a)) for a in (-1.0, 0.0, 1.0)]
+            if abs(T[0] + T[2] - 2 * T[1]) > 1e-9 * max(abs(t) for t in T):
+                raise ParameterError(
+                    "tension", self.parent.tension_name, "must be linear in l̈ for the reduced model"
+                )
+
+    @functools.cached_property
+    def _tension_slope(self) -> ca.Function:
+        """(T0a(l, 0), ∂T0a/∂l, ∂T0a/∂l̈) of the parent's law, exact (CasADi)."""
+        l, a = ca.SX.sym("l"), ca.SX.sym("a")
+        T = self.parent.top_of_car_tension(l, a)
+        T = T + 0 * l  # a constant law gives a number
+        return ca.Function(
+            "tension_slopes",
+            [l, a],
+            [T, ca.jacobian(T, l), ca.jacobian(T, a)],
+        )
+
+    def _frozen(self, l: float) -> dict[str, np.ndarray]:
+        """Everything the tables hold at one length, from the parent's modes there."""
+        p, m = self.parent, self.m
+        rho, EI = p.linear_density_kg_m, p.bending_stiffness_N_m2
+        eg = p.gravity_sign * p.gravity_m_s2
+        T0, dT_dl, dT_da = (float(v) for v in self._tension_slope(l, 0.0))
+        D, E, A, C = (p.matrix(k) for k in "DEAC")
+        F = p.matrix("F")
+        K0 = p.rest_stiffness(l)
+        lam, V = np.linalg.eigh(K0)
+        if lam[0] <= 0:
+            raise ParameterError("length_m", l, "gives a rope without tension (K not positive)")
+        signs = np.sign(np.sum(V[:, :m] * self._reference, axis=0))
+        V[:, :m] *= np.where(signs == 0, 1.0, signs)
+        dK0 = (
+            -eg / l**2 * E
+            + (dT_dl / (rho * l**2) - 2 * T0 / (rho * l**3)) * D
+            - 4 * EI / (rho * l**5) * F
+        )
+        B = V.T @ dK0 @ V[:, :m]  # v_kᵀ K0' v_j
+        gap = lam[None, :m] - lam[:, None]  # λ_j − λ_k
+        np.fill_diagonal(gap[:m], np.inf)
+        B = B / gap  # Φ'_j = Σ_k v_k B_kj
+        Phi = V[:, :m]
+        dPhi = V @ B
+        W = B[:m]
+        Z = B.T @ B  # Φ'ᵀΦ'
+        K1 = (A - E) / l + dT_da * D / (rho * l**2)
+        K2 = -A + 0.25 * np.eye(self.n) - C
+        PA = Phi.T @ A @ Phi
+        out = {
+            "lam": lam[:m],
+            "G1": (2 / l) * PA + 2 * W,
+            "L1": Phi.T @ K1 @ Phi + W,
+            # without W' (added to the fitted series, see _rhs_table)
+            "L2": Phi.T @ K2 @ Phi / l**2 + (2 / l) * (Phi.T @ A @ dPhi) - Z,
+            "W": W,
+            "tension": np.array([T0, dT_da]),
+            "Phi": Phi,
+            "dPhi": dPhi,
+        }
+        P = p.shift_projections
+        root = np.sqrt(l)
+        for name, value in (
+            ("P0", P["P0"]),
+            ("P1", P["P1"]),
+            ("P2", P["P2"]),
+            ("Q0", P["Q0"]),
+            ("Q1R", P["Q1"] - P["R"]),
+        ):
+            out[name] = root * (Phi.T @ value)
+        # the energy's (Eq. 61) blocks: ΦᵀAΦ, Φ'ᵀAΦ, Φ'ᵀΦ', and ΦᵀSΦ = Λ + l̈ S1 + (l̇/l)² S2
+        out["PA"] = PA
+        out["dPA"] = dPhi.T @ A @ Phi
+        out["Z"] = Z
+        out["S1"] = Phi.T @ (-E / l + dT_da * D / (rho * l**2)) @ Phi
+        out["S2"] = Phi.T @ (C - 0.25 * np.eye(self.n)) @ Phi
+        out["omega"] = np.sqrt(lam[:m])
+        out["Phig"] = Phi.T @ p.pseudo_static_remainder(l)
+        return out
+
+    def _fit(
+        self, names: list[str], cut: float | None = None
+    ) -> tuple[ChebyshevTable, dict[str, slice]]:
+        """One table of the blocks ``names``, each fitted on its own in log l (each block's
+        series cut and error relative to its own largest entry), side by side; Λ always as
+        finely as the basis allows, so that the right-hand side and the energy share it."""
+        frozen: dict[float, dict[str, np.ndarray]] = {}
+
+        def at(l: float) -> dict[str, np.ndarray]:
+            if l not in frozen:
+                frozen[l] = self._frozen(l)
+            return frozen[l]
+
+        blocks = [
+            fit_chebyshev(
+                lambda ls, k=k: np.array([at(float(l))[k].ravel() for l in ls]),
+                self.range_m,
+                nodes=_NODES,
+                cut=_ENERGY_CUT if k == "lam" else (_CUT if cut is None else cut),
+                max_degree=_MAX_DEGREE,
+                log=True,
+                error_of="table",
+            )
+            for k in names
+        ]
+        degree = max(b.degree for b in blocks)
+        offsets, columns, start = {}, [], 0
+        for k, b in zip(names, blocks, strict=True):
+            coef = np.zeros((degree + 1, b.coefficients.shape[1]))
+            coef[: b.degree + 1] = b.coefficients
+            columns.append(coef)
+            offsets[k] = slice(start, start + coef.shape[1])
+            start += coef.shape[1]
+        error = max(b.error for b in blocks)
+        return ChebyshevTable(self.range_m, np.hstack(columns), error, True), offsets
+
+    @functools.cached_property
+    def _rhs_table(self) -> tuple[ChebyshevTable, dict[str, slice]]:
+        damped = bool(self.parent.damping_ratio)
+        names = list(_shapes(self.m, self.n, True, damped))
+        table, offsets = self._fit(names)
+        # L2 needs W' = (dW/ds) ds/dl, ds/dl = 2 / (l log(hi/lo)): dW/ds is the derivative
+        # of W's fitted series, a block of its own
+        dW = np.polynomial.chebyshev.chebder(table.coefficients[:, offsets["W"]])
+        dW = np.vstack([dW, np.zeros((1, dW.shape[1]))])
+        end = table.coefficients.shape[1]
+        offsets["dW_ds"] = slice(end, end + dW.shape[1])
+        coef = np.hstack([table.coefficients, dW])
+        return ChebyshevTable(table.range_m, coef, table.error, True), offsets
+
+    @functools.cached_property
+    def _lift_table(self) -> tuple[ChebyshevTable, dict[str, slice]]:
+        return self._fit(["Phi", "dPhi"], cut=_ENERGY_CUT)
+
+    @functools.cached_property
+    def _energy_table(self) -> tuple[ChebyshevTable, dict[str, slice]]:
+        return self._fit(["lam", "W", "PA", "dPA", "Z", "S1", "S2"], cut=_ENERGY_CUT)
+
+    def energy_J(self, states: np.ndarray, motion: np.ndarray) -> np.ndarray:
+        """E of Eq. (61) [J] of the lifted states q = Φη, q̇ = Φη̇ + l̇Φ'η, from the
+        reduced states (2m x N) and the motion (3 x N: l, l̇, l̈), in the reduced
+        coordinates (so at rest it is ½ρ(|η̇|² + ηᵀΛη), which the reduced model keeps):
+        |q̇|² = |η̇|² + 2l̇ η̇ᵀWη + l̇² ηᵀZη, q̇ᵀAq = η̇ᵀ(ΦᵀAΦ)η + l̇ ηᵀ(Φ'ᵀAΦ)η."""
+        m = self.m
+        table, offsets = self._energy_table
+        l, l_dot, l_ddot = (np.asarray(r, dtype=float) for r in motion)
+        v = table.values(l)
+
+        def block(name: str) -> np.ndarray:
+            return v[:, offsets[name]].reshape(-1, m, m)
+
+        def form(M: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+            return np.einsum("ti,tij,tj->t", a, M, b)
+
+        eta, eta_dot = states[:m].T, states[m:].T
+        lam = v[:, offsets["lam"]]
+        alpha = l_dot / l
+        kinetic = (
+            np.sum(eta_dot**2, 1)
+            + 2 * l_dot * form(block("W"), eta_dot, eta)
+            + l_dot**2 * form(block("Z"), eta, eta)
+        )
+        gyroscopic = (
+            2 * alpha * (form(block("PA"), eta_dot, eta) + l_dot * form(block("dPA"), eta, eta))
+        )
+        potential = (
+            np.sum(lam * eta**2, 1)
+            + l_ddot * form(block("S1"), eta, eta)
+            + alpha**2 * form(block("S2"), eta, eta)
+        )
+        return 0.5 * self.parent.linear_density_kg_m * (kinetic + gyroscopic + potential)
+
+    @property
+    def table_error(self) -> float:
+        """The largest relative error of the tables between their nodes."""
+        return max(self._rhs_table[0].error, self._lift_table[0].error)
+
+    @property
+    def degree(self) -> int:
+        return self._rhs_table[0].degree
+
+    def tables(self, length_m: np.ndarray) -> dict[str, np.ndarray]:
+        """The right-hand side's tables at each length as numbers, (N, *shape) each."""
+        table, offsets = self._rhs_table
+        lengths = np.atleast_1d(np.asarray(length_m, dtype=float))
+        values = table.values(lengths)
+        shapes = _shapes(self.m, self.n, True, bool(self.parent.damping_ratio))
+        shapes["dW_ds"] = shapes["W"]
+        out = {k: values[:, offsets[k]].reshape(-1, *shapes[k]) for k in offsets}
+        lo, hi = self.range_m
+        ds_dl = 2 / (lengths * np.log(hi / lo))
+        out["L2"] = out["L2"] + out.pop("dW_ds") * ds_dl[:, None, None]
+        return out
+
+    def frozen_frequencies_Hz(self, length_m: float) -> np.ndarray:
+        """The m frozen frequencies at ``length_m`` from the table [Hz]."""
+        lam = self.tables(np.array([float(length_m)]))["lam"][0]
+        return np.sqrt(np.abs(lam)) / (2 * np.pi)
+
+    # -- the equations of motion --------------------------------------------------------
+    def xdot(self, x: Any, motion: Any, ends: Any | None = None) -> Any:
+        """dx/dt of x = (η, η̇) under motion = (l, l̇, l̈) (module docstring), with the force
+        of the moving ends when ``ends`` (the six END_INPUTS) is given; CasADi."""
+        m = self.m
+        table, offsets = self._rhs_table
+        v = table.expression(motion[0])
+
+        def get(name: str, rows: int, cols: int = 1) -> Any:
+            block = v[offsets[name]]
+            return block if cols == 1 else ca.reshape(block, cols, rows).T
+
+        l, l_dot, l_ddot = motion[0], motion[1], motion[2]
+        eta, eta_dot = x[:m], x[m:]
+        lo, hi = self.range_m
+        L2 = get("L2", m, m) + get("dW_ds", m, m) * (2 / (l * np.log(hi / lo)))
+        acc = -(
+            l_dot * ca.mtimes(get("G1", m, m), eta_dot)
+            + get("lam", m) * eta
+            + ca.mtimes(l_ddot * get("L1", m, m) + l_dot**2 * L2, eta)
+        )
+        if ends is not None:
+            acc = acc + self._end_force(get, motion, ends)
+        zeta = self.parent.damping_ratio
+        if zeta:
+            relative = eta_dot + l_dot * ca.mtimes(get("W", m, m), eta)
+            if ends is not None:
+                relative = relative - get("Phig", m) * (ends[4] - ends[1])
+            acc = acc - 2 * zeta * get("omega", m) * relative
+        return ca.vertcat(eta_dot, acc)
+
+    def _end_force(self, get: Any, motion: Any, ends: Any) -> Any:
+        """Φᵀf of :meth:`CableModel.end_force` from the tabulated √l ΦᵀP, ... ."""
+        l, l_dot, l_ddot = motion[0], motion[1], motion[2]
+        T0, slope = get("tension", 2)[0], get("tension", 2)[1]
+        c = self.parent.coefficients(l, l_dot, l_ddot, T0 + slope * l_ddot)
+        columns = {name: get(name, self.m, 2) for name in ("P0", "P1", "P2", "Q0", "Q1R")}
+        return end_force_of(c, columns, ends)
+
+    @functools.cached_property
+    def rhs(self) -> ca.Function:
+        """``reduced_ode(x, motion) -> xdot`` (SX), x = (η, η̇), the ends fixed."""
+        return self._rhs(with_ends=False)
+
+    @functools.cached_property
+    def rhs_with_ends(self) -> ca.Function:
+        """``reduced_ode_ends(x, motion, ends) -> xdot`` (SX), ``ends`` the six END_INPUTS."""
+        return self._rhs(with_ends=True)
+
+    def _rhs(self, *, with_ends: bool) -> ca.Function:
+        x = ca.SX.sym("x", 2 * self.m)
+        motion = ca.SX.sym("motion", 3)
+        ends = ca.SX.sym("ends", 6)
+        inputs, names = [x, motion, ends], ["x", "motion", "ends"]
+        xdot = self.xdot(x, motion, ends if with_ends else None)
+        if not with_ends:
+            inputs, names = inputs[:2], names[:2]
+        name = "reduced_ode_ends" if with_ends else "reduced_ode"
+        return ca.Function(name, inputs, [xdot], names, ["xdot"])
+
+    # -- states ------------------------------------------------------------------------
+    def lift_matrices(self, length_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Φ and Φ' at each length, (N, n, m) each."""
+        table, offsets = self._lift_table
+        values = table.values(np.atleast_1d(length_m))
+        shape = (-1, self.n, self.m)
+        return values[:, offsets["Phi"]].reshape(shape), values[:, offsets["dPhi"]].reshape(shape)
+
+    def lift(self, states: np.ndarray, length_m: np.ndarray, length_dot_m_s: np.ndarray):
+        """The parent's states (q, q̇) of reduced states (η, η̇) (2m x N) at the lengths
+        and their rates of the same N times: 2n x N."""
+        m = self.m
+        Phi, dPhi = self.lift_matrices(length_m)
+        eta, eta_dot = states[:m].T, states[m:].T
+        q = np.einsum("tnm,tm->tn", Phi, eta)
+        q_dot = np.einsum("tnm,tm->tn", Phi, eta_dot) + np.asarray(length_dot_m_s)[
+            :, None
+        ] * np.einsum("tnm,tm->tn", dPhi, eta)
+        return np.vstack([q.T, q_dot.T])
+
+    def project(self, x: np.ndarray, length_m: float, length_dot_m_s: float) -> Projection:
+        """The parent's state x = (q, q̇) on the kept modes: η = Φᵀq, η̇ = Φᵀq̇ − l̇ W η, and
+        the energy of x and of the lifted projection at rest (Eq. 61)."""
+        n = self.n
+        Phi, _ = (a[0] for a in self.lift_matrices(np.array([length_m])))
+        W = self.tables(np.array([length_m]))["W"][0]
+        eta = Phi.T @ x[:n]
+        eta_dot = Phi.T @ x[n:] - length_dot_m_s * (W @ eta)
+        reduced = np.concatenate([eta, eta_dot])
+        lifted = self.lift(reduced[:, None], np.array([length_m]), np.array([length_dot_m_s]))
+        motion = [length_m, length_dot_m_s, 0.0]
+        energy = float(self.parent.energy(x, motion))
+        kept = float(self.parent.energy(lifted[:, 0], motion))
+        return Projection(reduced, energy, kept)
+
+
+@functools.lru_cache(maxsize=16)
+def _cached(parent_key: tuple, parent: CableModel, modes: int) -> ReducedModel:
+    return ReducedModel(parent, modes)
+
+
+def reduced_model(parent: CableModel, modes: int | None = None) -> ReducedModel:
+    """The :class:`ReducedModel` of ``parent`` with ``modes`` kept (default
+    :data:`DEFAULT_REDUCED_MODES` of its target), built once per parent and m."""
+    if modes is None:
+        modes = min(parent.n, DEFAULT_REDUCED_MODES.get(parent.system.name, 12))
+    return _cached(parent.key(), parent, modes)
