@@ -87,6 +87,7 @@ __all__ = [
     "gauss_step_of_coefficients",
     "initial_state",
     "modal_integrals",
+    "rk4_next",
     "shift_functions",
 ]
 
@@ -639,12 +640,7 @@ class CableModel:
 
     def rk4_expression(self, x: Any, motion: Any, h: Any) -> Any:
         """One classical RK4 step as an expression (see :attr:`rk4_step`)."""
-        f = self.xdot
-        k1 = f(x, motion[:, 0])
-        k2 = f(x + h / 2 * k1, motion[:, 1])
-        k3 = f(x + h / 2 * k2, motion[:, 1])
-        k4 = f(x + h * k3, motion[:, 2])
-        return x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        return rk4_next(self.xdot, x, motion, h)
 
     def stiffness(self, c: list) -> Any:
         """Σ c_k M_k over the q terms of :data:`COEFFICIENTS` (K/ρ of Eq. 58 plus H/ρ),
@@ -773,6 +769,16 @@ class CableModel:
         and the mass is ρ I."""
         omega2, vectors = np.linalg.eigh(self.rest_stiffness(length_m, tension_N=tension_N))
         return np.sqrt(np.abs(omega2)) / (2 * np.pi), vectors
+
+
+def rk4_next(f: Callable[[Any, Any], Any], x: Any, motion: Any, h: Any) -> Any:
+    """One classical RK4 step of ẋ = f(x, motion) of length h, the motion (l, l̇, l̈) at t,
+    t + h/2 and t + h as the columns of ``motion`` (3 x 3)."""
+    k1 = f(x, motion[:, 0])
+    k2 = f(x + h / 2 * k1, motion[:, 1])
+    k3 = f(x + h / 2 * k2, motion[:, 1])
+    k4 = f(x + h * k3, motion[:, 2])
+    return x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
 def end_force_of(c: list, columns: dict[str, Any], ends: Any) -> Any:

@@ -13,21 +13,41 @@ their Jacobians with respect to θ come with them:
 
 T0a follows the system's own law: T0 + m_e a for the prototype (Eq. 19), the band loop
 for the model (Sec. 5.2), written in terms of θ.
+
+A stiff basis (the layered, the default of ``export``) is exported in its lowest m frozen
+modes (:mod:`symbolic.reduced`), whose explicit RK4 step is stable at a step set by the
+kept modes, with the tables as constants of the generated code and x = (η, η̇):
+
+``ode(x, l, l_dot, l_ddot) -> xdot``, ``ode_jac_x(...) -> dxdot_dx``,
+``energy(x, l, l_dot, l_ddot) -> E``, ``rk4_step(x, motion, h) -> x_next``,
+``lift(x, l, l_dot) -> q``   the full model's (q, q̇) of x, for y = l^(-1/2) Σ q_i ψ_i(ξ).
+
+Its tables hold the system's θ as numbers: no Jacobian in θ.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import os
+from dataclasses import dataclass
 from pathlib import Path
 
 import casadi as ca
 
 from hoistcable.symbolic.cable import CableModel
+from hoistcable.symbolic.errors import ParameterError
 from hoistcable.symbolic.files import write_folder_atomic
 from hoistcable.symbolic.parameters import System
+from hoistcable.symbolic.reduced import ReducedModel, reduced_model
 
-__all__ = ["THETA_NAMES", "export_functions", "theta_of", "write_export"]
+__all__ = [
+    "THETA_NAMES",
+    "Export",
+    "export_functions",
+    "reduced_export_functions",
+    "theta_of",
+    "write_export",
+]
 
 THETA_NAMES = ("rho", "EI", "T0", "m_e")
 
@@ -78,10 +98,55 @@ def export_functions(
     return functions
 
 
+def reduced_export_functions(reduced: ReducedModel) -> dict[str, ca.Function]:
+    """The functions of the module docstring for a reduced model (SX, its tables as
+    constants)."""
+    m = reduced.m
+    x = ca.SX.sym("x", 2 * m)
+    l, l_dot, l_ddot = ca.SX.sym("l"), ca.SX.sym("l_dot"), ca.SX.sym("l_ddot")
+    motion = ca.vertcat(l, l_dot, l_ddot)
+    xdot = reduced.xdot(x, motion)
+    inputs, names = [x, l, l_dot, l_ddot], ["x", "l", "l_dot", "l_ddot"]
+    steps, h = ca.SX.sym("motion", 3, 3), ca.SX.sym("h")
+    return {
+        "ode": ca.Function("ode", inputs, [xdot], names, ["xdot"]),
+        "ode_jac_x": ca.Function("ode_jac_x", inputs, [ca.jacobian(xdot, x)], names, ["dxdot_dx"]),
+        "energy": ca.Function(
+            "energy", inputs, [reduced.energy_expression(x, motion)], names, ["E"]
+        ),
+        # motion: [l, l̇, l̈] at t, t + h/2, t + h as rows (3 x 3), as in the full export
+        "rk4_step": ca.Function(
+            "rk4_step",
+            [x, steps, h],
+            [reduced.rk4_expression(x, steps.T, h)],
+            ["x", "motion", "h"],
+            ["x_next"],
+        ),
+        "lift": ca.Function(
+            "lift",
+            [x, l, l_dot],
+            [reduced.lift_expression(x, l, l_dot)],
+            ["x", "l", "l_dot"],
+            ["q"],
+        ),
+    }
+
+
 def theta_of(system: System) -> list[float]:
     """θ = (ρ, EI, T0, m_e) of a system, the numbers to call the exported functions with."""
     e = system.elevator
     return [e.linear_density_kg_m, e.bending_stiffness_N_m2, e.nominal_tension_N, e.car_mass_kg]
+
+
+@dataclass(frozen=True)
+class Export:
+    """What :func:`write_export` wrote: the folder, the functions' n (the model's trial
+    functions) and, for a reduced export, its m and RK4's stable step [s]."""
+
+    path: Path
+    modes: int
+    reduced_modes: int | None = None
+    stable_step_s: float | None = None
 
 
 def write_export(
@@ -91,12 +156,26 @@ def write_export(
     *,
     force: bool = False,
     basis: str = "clamped",
-) -> Path:
-    """Write ``hoistcable_<target>_n<N>.c/.h``, one ``.casadi`` file a function and a
-    README into ``directory``, whole or not at all (built in a temporary folder, then
-    renamed); an existing folder needs ``force``."""
-    functions = export_functions(system, modes, basis=basis)
+    reduced_modes: int | None = None,
+) -> Export:
+    """Write ``hoistcable_<target>_n<N>[_<basis>][_m<M>].c/.h``, one ``.casadi`` file a
+    function and a README into ``directory``, whole or not at all (built in a temporary
+    folder, then renamed); an existing folder needs ``force``. A stiff basis is exported
+    reduced to ``reduced_modes`` (default :data:`~symbolic.reduced.DEFAULT_REDUCED_MODES`);
+    ``reduced_modes`` for another basis is refused."""
+    model = CableModel(system, modes, basis)
     suffix = "" if basis == "clamped" else f"_{basis}"
+    reduced = None
+    if model.basis.stiff:
+        reduced = reduced_model(model, reduced_modes)
+        functions = reduced_export_functions(reduced)
+        suffix += f"_m{reduced.m}"
+    elif reduced_modes is not None:
+        raise ParameterError(
+            "reduced_modes", reduced_modes, f"is for a stiff basis (layered, legendre), not {basis}"
+        )
+    else:
+        functions = export_functions(system, modes, basis=basis)
     name = f"hoistcable_{system.name}_n{modes}{suffix}"
 
     def build(tmp: Path) -> None:
@@ -106,18 +185,31 @@ def write_export(
         generator.generate(str(tmp) + os.sep)
         for key, f in functions.items():
             f.save(str(tmp / f"{key}.casadi"))
-        theta = ", ".join(
-            f"{k} = {v:.10g}" for k, v in zip(THETA_NAMES, theta_of(system), strict=True)
-        )
-        lines = [
-            f"{name}: the {system.name} cable model with n = {modes} trial functions of the "
-            f"{basis} basis (CasADi {ca.__version__})",
-            "",
-            f"State x = (q_1..q_n, q̇_1..q̇_n). Build: gcc -O2 -fPIC -shared {name}.c -o {name}.so",
-            f"Load in Python: casadi.external('ode', './{name}.so')",
-            f"Parameters of this system: theta = ({theta})",
-            "",
-        ]
+        if reduced is None:
+            theta = ", ".join(
+                f"{k} = {v:.10g}" for k, v in zip(THETA_NAMES, theta_of(system), strict=True)
+            )
+            lines = [
+                f"{name}: the {system.name} cable model with n = {modes} trial functions of the "
+                f"{basis} basis (CasADi {ca.__version__})",
+                "",
+                f"State x = (q_1..q_n, q̇_1..q̇_n). Build: gcc -O2 -fPIC -shared {name}.c -o {name}.so",
+                f"Load in Python: casadi.external('ode', './{name}.so')",
+                f"Parameters of this system: theta = ({theta})",
+                "",
+            ]
+        else:
+            lo, hi = reduced.range_m
+            lines = [
+                f"{name}: the {system.name} cable model with n = {modes} trial functions of the "
+                f"{basis} basis in its lowest m = {reduced.m} frozen modes (CasADi {ca.__version__})",
+                "",
+                f"State x = (eta_1..eta_m, eta_dot_1..eta_dot_m), q = Phi(l) eta. Valid for "
+                f"{lo:.6g} <= l <= {hi:.6g} m.",
+                f"RK4 (rk4_step) is stable for h <= {reduced.stable_step_s():.4g} s.",
+                f"Build: gcc -O2 -fPIC -shared {name}.c -o {name}.so",
+                "",
+            ]
         lines += [
             f"{f.name()}({', '.join(f.name_in())}) -> {', '.join(f.name_out())}"
             for f in functions.values()
@@ -125,4 +217,6 @@ def write_export(
         (tmp / "README.txt").write_text("\n".join(lines) + "\n", encoding="utf-8")
 
     write_folder_atomic(directory, build, force=force)
-    return Path(directory)
+    if reduced is None:
+        return Export(Path(directory), modes)
+    return Export(Path(directory), modes, reduced.m, reduced.stable_step_s())

@@ -43,7 +43,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from hoistcable.symbolic.cable import CableModel, end_force_of
+from hoistcable.symbolic.cable import CableModel, end_force_of, rk4_next
 from hoistcable.symbolic.chebyshev import ChebyshevTable, fit_chebyshev
 from hoistcable.symbolic.errors import ParameterError
 
@@ -262,27 +262,26 @@ class ReducedModel:
     def _energy_table(self) -> tuple[ChebyshevTable, dict[str, slice]]:
         return self._fit(["lam", "W", "PA", "dPA", "Z", "S1", "S2"], cut=_ENERGY_CUT)
 
-    def energy_J(self, states: np.ndarray, motion: np.ndarray) -> np.ndarray:
-        """E of Eq. (61) [J] of the lifted states q = Φη, q̇ = Φη̇ + l̇Φ'η, from the
-        reduced states (2m x N) and the motion (3 x N: l, l̇, l̈), in the reduced
-        coordinates (so at rest it is ½ρ(|η̇|² + ηᵀΛη), which the reduced model keeps):
+    def energy_expression(self, x: Any, motion: Any) -> Any:
+        """E of Eq. (61) [J] of the lifted state q = Φη, q̇ = Φη̇ + l̇Φ'η as an expression of
+        x = (η, η̇) and motion = (l, l̇, l̈) (CasADi), in the reduced coordinates (so at rest
+        it is ½ρ(|η̇|² + ηᵀΛη), which the reduced model keeps):
         |q̇|² = |η̇|² + 2l̇ η̇ᵀWη + l̇² ηᵀZη, q̇ᵀAq = η̇ᵀ(ΦᵀAΦ)η + l̇ ηᵀ(Φ'ᵀAΦ)η."""
         m = self.m
         table, offsets = self._energy_table
-        l, l_dot, l_ddot = (np.asarray(r, dtype=float) for r in motion)
-        v = table.values(l)
+        l, l_dot, l_ddot = motion[0], motion[1], motion[2]
+        v = table.expression(l)
 
-        def block(name: str) -> np.ndarray:
-            return v[:, offsets[name]].reshape(-1, m, m)
+        def block(name: str) -> Any:
+            return ca.reshape(v[offsets[name]], m, m).T
 
-        def form(M: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-            return np.einsum("ti,tij,tj->t", a, M, b)
+        def form(M: Any, a: Any, b: Any) -> Any:
+            return ca.dot(a, ca.mtimes(M, b))
 
-        eta, eta_dot = states[:m].T, states[m:].T
-        lam = v[:, offsets["lam"]]
+        eta, eta_dot = x[:m], x[m:]
         alpha = l_dot / l
         kinetic = (
-            np.sum(eta_dot**2, 1)
+            ca.dot(eta_dot, eta_dot)
             + 2 * l_dot * form(block("W"), eta_dot, eta)
             + l_dot**2 * form(block("Z"), eta, eta)
         )
@@ -290,11 +289,27 @@ class ReducedModel:
             2 * alpha * (form(block("PA"), eta_dot, eta) + l_dot * form(block("dPA"), eta, eta))
         )
         potential = (
-            np.sum(lam * eta**2, 1)
+            ca.dot(v[offsets["lam"]] * eta, eta)
             + l_ddot * form(block("S1"), eta, eta)
             + alpha**2 * form(block("S2"), eta, eta)
         )
         return 0.5 * self.parent.linear_density_kg_m * (kinetic + gyroscopic + potential)
+
+    @functools.cached_property
+    def energy(self) -> ca.Function:
+        """``reduced_energy(x, motion) -> E`` [J]: :meth:`energy_expression` (SX)."""
+        x, motion = ca.SX.sym("x", 2 * self.m), ca.SX.sym("motion", 3)
+        return ca.Function(
+            "reduced_energy",
+            [x, motion],
+            [self.energy_expression(x, motion)],
+            ["x", "motion"],
+            ["E"],
+        )
+
+    def energy_J(self, states: np.ndarray, motion: np.ndarray) -> np.ndarray:
+        """:attr:`energy` of reduced states (2m x N) under the motion (3 x N)."""
+        return np.asarray(self.energy.map(states.shape[1])(states, motion)).ravel()
 
     @property
     def table_error(self) -> float:
@@ -391,17 +406,52 @@ class ReducedModel:
         shape = (-1, self.n, self.m)
         return values[:, offsets["Phi"]].reshape(shape), values[:, offsets["dPhi"]].reshape(shape)
 
-    def lift(self, states: np.ndarray, length_m: np.ndarray, length_dot_m_s: np.ndarray):
+    def lift_expression(self, x: Any, length: Any, length_dot: Any) -> Any:
+        """The parent's state (q, q̇) of x = (η, η̇): q = Φη, q̇ = Φη̇ + l̇Φ'η (CasADi)."""
+        m, n = self.m, self.n
+        table, offsets = self._lift_table
+        v = table.expression(length)
+        Phi = ca.reshape(v[offsets["Phi"]], m, n).T
+        dPhi = ca.reshape(v[offsets["dPhi"]], m, n).T
+        eta, eta_dot = x[:m], x[m:]
+        return ca.vertcat(
+            ca.mtimes(Phi, eta), ca.mtimes(Phi, eta_dot) + length_dot * ca.mtimes(dPhi, eta)
+        )
+
+    @functools.cached_property
+    def lift_function(self) -> ca.Function:
+        """``reduced_lift(x, l, l_dot) -> q`` (SX): the parent's (q, q̇) of :meth:`lift_expression`."""
+        x, l, l_dot = ca.SX.sym("x", 2 * self.m), ca.SX.sym("l"), ca.SX.sym("l_dot")
+        return ca.Function(
+            "reduced_lift",
+            [x, l, l_dot],
+            [self.lift_expression(x, l, l_dot)],
+            ["x", "l", "l_dot"],
+            ["q"],
+        )
+
+    def lift(
+        self, states: np.ndarray, length_m: np.ndarray, length_dot_m_s: np.ndarray
+    ) -> np.ndarray:
         """The parent's states (q, q̇) of reduced states (η, η̇) (2m x N) at the lengths
         and their rates of the same N times: 2n x N."""
-        m = self.m
-        Phi, dPhi = self.lift_matrices(length_m)
-        eta, eta_dot = states[:m].T, states[m:].T
-        q = np.einsum("tnm,tm->tn", Phi, eta)
-        q_dot = np.einsum("tnm,tm->tn", Phi, eta_dot) + np.asarray(length_dot_m_s)[
-            :, None
-        ] * np.einsum("tnm,tm->tn", dPhi, eta)
-        return np.vstack([q.T, q_dot.T])
+        count = states.shape[1]
+        lengths = np.asarray(length_m, dtype=float).reshape(1, -1)
+        rates = np.asarray(length_dot_m_s, dtype=float).reshape(1, -1)
+        return np.asarray(self.lift_function.map(count)(states, lengths, rates))
+
+    def rk4_expression(self, x: Any, motion: Any, h: Any) -> Any:
+        """One classical RK4 step of length h, the motion (l, l̇, l̈) at t, t + h/2 and t + h
+        as the columns of ``motion`` (3 x 3), fixed ends (CasADi)."""
+        return rk4_next(self.xdot, x, motion, h)
+
+    def stable_step_s(self) -> float:
+        """The largest step of classical RK4 that is stable for every kept mode over the
+        tables' range [s]: RK4 is stable on the imaginary axis up to |ω h| = 2√2, and the
+        highest kept frequency is at the shortest length (less a 1 % margin for the motion's
+        terms, which at the trips' speeds move the frequencies by far less)."""
+        omega = np.sqrt(self.tables(np.array([self.range_m[0]]))["lam"][0][-1])
+        return float(0.99 * 2 * np.sqrt(2) / omega)
 
     def project(self, x: np.ndarray, length_m: float, length_dot_m_s: float) -> Projection:
         """The parent's state x = (q, q̇) on the kept modes: η = Φᵀq, η̇ = Φᵀq̇ − l̇ W η, and

@@ -1,14 +1,17 @@
 """Export of the cable model: generated C compiled with gcc, loaded with casadi.external and
 matched against the in-memory functions; Jacobians against finite differences."""
 
+import json
 import shutil
 import subprocess
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
 import pytest
 
 from hoistcable.analysis.cli.commands import main
+from hoistcable.symbolic.cable import CableModel
 from hoistcable.symbolic.export import export_functions, theta_of, write_export
 from hoistcable.symbolic.galerkin import modal_ode
 from hoistcable.symbolic.tension import top_of_car_tension
@@ -85,7 +88,7 @@ def test_rk4_step_is_fourth_order(case):
 @pytest.mark.parametrize("target", ["prototype", "model"])
 def test_generated_c_compiles_and_matches(case, target, tmp_path):
     system = case.target(target)
-    folder = write_export(system, N, tmp_path / "export")
+    folder = write_export(system, N, tmp_path / "export").path
     source = next(folder.glob("*.c"))
     library = folder / "model.so"
     subprocess.run(
@@ -112,3 +115,78 @@ def test_export_cli_refuses_to_overwrite(tmp_path, capsys):
     assert main(["export", "--basis", "clamped", "--modes", "4", "-o", str(out)]) == 2
     assert "--force" in capsys.readouterr().err
     assert main(["export", "--basis", "clamped", "--modes", "4", "-o", str(out), "--force"]) == 0
+
+
+DRIVER = Path(__file__).resolve().parents[1] / "examples" / "rk4_driver.c"
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="gcc is not installed")
+def test_exported_reduced_rk4_runs_the_papers_trip_in_c(case, tmp_path):
+    # the layered model reduced to 12 modes, exported; the example's C driver (gcc -O1:
+    # the generated step compiles in seconds) runs the prototype's
+    # quintic trip with its RK4 step at 5 ms (within the stable step, 17 ms) and the
+    # particle's displacement matches simulate's reduced method (CVODES at rtol 1e-8 on
+    # the same reduced model) within 0.5 %: RK4's phase error at 5 ms is below 1e-3 rad a
+    # step for the 12th mode at 21 m and far less for the modes that carry the motion
+    from hoistcable.planning.catalog import named_profile
+    from hoistcable.planning.motion import car_motion
+    from hoistcable.symbolic.cable import CableModel
+    from hoistcable.symbolic.integrators import motion_on_grid
+    from hoistcable.symbolic.reduced import reduced_model
+    from hoistcable.symbolic.simulation import quartic_disturbance, simulate
+
+    system = case.prototype
+    e = system.elevator
+    export = write_export(system, 22, tmp_path / "export", basis="layered", reduced_modes=12)
+    assert export.stable_step_s >= 5e-3
+    source = next(export.path.glob("*.c"))
+    program = tmp_path / "driver"
+    header = f'-DHEADER="{source.with_suffix(".h")}"'
+    subprocess.run(
+        ["gcc", "-O1", header, str(DRIVER), str(source), "-o", str(program), "-lm"], check=True
+    )
+    profile = named_profile(case, "quintic", "prototype")
+    motion = car_motion(profile, e.initial_length_m)
+    end, steps = profile.end_time_s, 7600
+    h = end / steps
+    times = h * np.arange(steps)
+    samples = [motion_on_grid(motion, times + f * h) for f in (0.0, 0.5, 1.0)]
+    # per step, column-major 3 x 3 with rows t, t + h/2, t + h: l(3), l̇(3), l̈(3)
+    per_step = np.stack([np.stack([s[k] for s in samples], 1) for k in range(3)], 1)
+    parent = CableModel(system, 22, "layered")
+    reduced = reduced_model(parent, 12)
+    x0 = parent.initial_state(
+        e.initial_length_m, 0.0, quartic_disturbance(system.disturbance.amplitude_m)
+    )
+    eta0 = reduced.project(x0, e.initial_length_m, 0.0).state
+    payload = (
+        np.array([steps], dtype=np.int64).tobytes()
+        + np.array([h]).tobytes()
+        + eta0.tobytes()
+        + per_step.reshape(steps, 9).tobytes()
+    )
+    done = subprocess.run([str(program)], input=payload, capture_output=True, check=True)
+    states = np.frombuffer(done.stdout, dtype=float).reshape(steps, 24)[9::10].T  # every 50 ms
+    reference = simulate(parent, motion, end, intervals=760, method="reduced", reduced_modes=12)
+    grid = reference.time_s[1:]
+    lengths, rates, _ = motion_on_grid(motion, grid)
+    q = reduced.lift(states, lengths, rates)
+    xi = 1 - system.disturbance.particle_offset_m / lengths
+    y = parent.field_velocity(q[:22].T, q[22:].T, lengths, rates, xi)[0]
+    want = reference.particle_displacement_m[1:]
+    assert np.max(np.abs(y - want)) / np.max(np.abs(want)) < 5e-3
+
+
+def test_export_json_gives_the_reduced_step(tmp_path, capsys, case):
+    # the layered default is exported reduced; its RK4 step is stable up to 2√2/ω_m at the
+    # tables' shortest length (less 1 %), ω_m from the full model's frozen frequency there
+    out = tmp_path / "exp"
+    assert main(["export", "--modes", "16", "--reduced-modes", "6", "-o", str(out), "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert (summary["modes"], summary["reduced_modes"]) == (16, 6)
+    e = case.prototype.elevator
+    f6 = CableModel(case.prototype, 16, "layered").frozen_frequencies_Hz(0.95 * e.final_length_m)[5]
+    want = 0.99 * 2 * np.sqrt(2) / (2 * np.pi * f6)
+    assert summary["stable_step_s"] == pytest.approx(want, rel=1e-5)
+    assert summary["stable_step_s"] > 5e-3

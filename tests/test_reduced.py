@@ -60,11 +60,11 @@ def test_energy_is_constant_while_the_car_stands():
 
 
 def test_constant_speed_string_on_the_reduced_sine_basis():
-    # the exact string of test_cable.py (mode 3, shrinking by 3: the steeper case) in the
-    # lowest 20 of its 48 sine modes. The series of y_n converges like i^-3, so what is
-    # left beyond m terms falls like m^-2: measured 5.6e-3, 3.4e-3, 2.5e-3 and 1.4e-3 at
-    # m = 16, 20, 24 and 32 (4.5e-4 with all 48); 5e-3 holds at 20 with a margin of 1.5
-    assert string_error(-0.3, 3, method="reduced", reduced_modes=20) < 5e-3
+    # the exact string of test_cable.py (mode 1, shrinking by 3) in the lowest 12 of its
+    # 48 sine modes. The series of y_n converges like i^-3, so what is left beyond m
+    # terms falls like m^-2: measured 1.07e-3 at m = 12 and 2.8e-4 at 24 (a ratio of 3.9
+    # for 4); 3e-3 holds at 12 with a margin of almost 3
+    assert string_error(-0.3, 1, method="reduced", reduced_modes=12) < 3e-3
 
 
 def _sway(amplitude_m: float, omega: float) -> ca.Function:

@@ -466,10 +466,35 @@ def _cmd_export(args: argparse.Namespace) -> int:
     from hoistcable.symbolic.export import write_export
 
     case = load_case(args.config)
-    path = write_export(
-        case.target(args.target), args.modes, args.output, force=args.force, basis=args.basis
+    with _named_as({"reduced_modes": "--reduced-modes"}):
+        export = write_export(
+            case.target(args.target),
+            args.modes,
+            args.output,
+            force=args.force,
+            basis=args.basis,
+            reduced_modes=args.reduced_modes,
+        )
+    if args.json:
+        summary = {
+            "output": str(export.path),
+            "modes": export.modes,
+            "basis": args.basis,
+            "reduced_modes": export.reduced_modes,
+            "stable_step_s": export.stable_step_s,
+        }
+        print(json.dumps(summary, indent=2))
+        return 0
+    reduced = (
+        ""
+        if export.reduced_modes is None
+        else f" in its lowest {export.reduced_modes} frozen modes, RK4 stable for h <= "
+        f"{export.stable_step_s:.4g} s"
     )
-    print(f"wrote {path}: C code, header, .casadi functions and README.txt (n = {args.modes})")
+    print(
+        f"wrote {export.path}: C code, header, .casadi functions and README.txt "
+        f"(n = {args.modes}{reduced})"
+    )
     return 0
 
 
@@ -1087,8 +1112,16 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--target", choices=TARGETS, default="prototype")
     p.add_argument("--modes", type=types.modes(), default=None, metavar="N")
     basis_option(p)
+    p.add_argument(
+        "--reduced-modes",
+        type=types.modes("--reduced-modes"),
+        default=None,
+        metavar="M",
+        help="frozen modes a stiff basis (layered) is exported in (default 12; at most --modes)",
+    )
     p.add_argument("-o", "--output", required=True, metavar="DIR")
     p.add_argument("--force", action="store_true", help="replace an existing folder")
+    p.add_argument("--json", action="store_true", help="print what was written as JSON")
 
     p = command(
         "run",
