@@ -424,3 +424,24 @@ def test_messages_name_the_option_given(tmp_path, capsys, monkeypatch, argv, opt
     err = [e for e in capsys.readouterr().err.strip().splitlines() if "simulating" not in e]
     assert len(err) == 1 and err[0].startswith(f"hoistcable: error: {option} = "), err
     assert not (tmp_path / "x").exists()
+
+
+def test_simulate_json_says_the_reduction_and_the_error_control(capsys):
+    # the reduced method keeps simulate --json's keys and adds reduced_modes and whether the
+    # integrator controlled its error; its arrival energy is the full Gauss run's to within
+    # the energy the 8 kept modes leave out of the start and the trip's coupling to the
+    # others: measured 5.0e-3 left out, 8.6e-3 apart at arrival; 2e-2 allows twice that
+    args = ["simulate", "--target", "model", "--basis", "layered", "--modes", "16"]
+    args += ["--intervals", "20", "--json"]
+    assert main([*args, "--method", "reduced", "--reduced-modes", "8"]) == 0
+    reduced = json.loads(capsys.readouterr().out)
+    assert main([*args, "--method", "gauss"]) == 0
+    full = json.loads(capsys.readouterr().out)
+    assert set(full) <= set(reduced)
+    assert (reduced["reduced_modes"], reduced["stats"]["method"]) == (8, "reduced")
+    assert reduced["stats"]["error_control"] is True
+    assert full["stats"]["error_control"] is False
+    assert full["reduced_modes"] is None
+    left_out = reduced["stats"]["initial_energy_left_out"]
+    assert 0 < left_out < 2e-2
+    assert abs(reduced["energy_end_J"] / full["energy_end_J"] - 1) < 2e-2
