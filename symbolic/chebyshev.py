@@ -42,15 +42,19 @@ class ChebyshevTable:
         s = self.variable(np.atleast_1d(np.asarray(length_m, dtype=float)))
         return np.polynomial.chebyshev.chebvander(s, self.degree) @ self.coefficients
 
-    def expression(self, length_m: Any) -> Any:
+    def expression(self, length_m: Any, coefficients: Any | None = None) -> Any:
         """The entries at ``length_m`` (CasADi), a column: one matrix-vector product with
-        the polynomials T_0..T_d of the recurrence."""
+        the polynomials T_0..T_d of the recurrence; ``coefficients`` (an expression of the
+        same shape) in place of the table's own."""
         s = self.variable(length_m)
         T = [1, s]
         for _ in range(2, self.degree + 1):
             T.append(2 * s * T[-1] - T[-2])
+        T = ca.vertcat(*T[: self.degree + 1])
+        if coefficients is not None:
+            return ca.mtimes(coefficients.T, T)
         # sparse: a block of a lower degree than the table costs only its own terms
-        return ca.mtimes(ca.sparsify(ca.DM(self.coefficients.T)), ca.vertcat(*T[: self.degree + 1]))
+        return ca.mtimes(ca.sparsify(ca.DM(self.coefficients.T)), T)
 
     def derivative(self) -> ChebyshevTable:
         """The table of d/ds of every entry (ds/dl = 2 / (hi − lo), or 2 / (l (log hi −

@@ -18,11 +18,10 @@ A stiff basis (the layered, the default of ``export``) is exported in its lowest
 modes (:mod:`symbolic.reduced`), whose explicit RK4 step is stable at a step set by the
 kept modes, with the tables as constants of the generated code and x = (η, η̇):
 
-``ode(x, l, l_dot, l_ddot) -> xdot``, ``ode_jac_x(...) -> dxdot_dx``,
-``energy(x, l, l_dot, l_ddot) -> E``, ``rk4_step(x, motion, h) -> x_next``,
+``ode(x, l, l_dot, l_ddot, theta) -> xdot``, ``ode_jac_x``, ``ode_jac_theta`` (the
+tables first order in θ about the system's own: exact there),
+``energy(x, l, l_dot, l_ddot) -> E`` and ``rk4_step(x, motion, h)`` (at the system's θ),
 ``lift(x, l, l_dot) -> q``   the full model's (q, q̇) of x, for y = l^(-1/2) Σ q_i ψ_i(ξ).
-
-Its tables hold the system's θ as numbers: no Jacobian in θ.
 """
 
 from __future__ import annotations
@@ -31,6 +30,7 @@ import dataclasses
 import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import casadi as ca
 
@@ -100,21 +100,38 @@ def export_functions(
 
 def reduced_export_functions(reduced: ReducedModel) -> dict[str, ca.Function]:
     """The functions of the module docstring for a reduced model (SX, its tables as
-    constants)."""
+    constants). The tables are first order in θ about the system's θ0: C(θ) = C(θ0) +
+    Σ (θ_i − θ0_i) dC/dθ_i (:meth:`ReducedModel.theta_derivatives`), so ``ode`` is exact at
+    θ0 and ``ode_jac_theta`` is its derivative there."""
     m = reduced.m
     x = ca.SX.sym("x", 2 * m)
     l, l_dot, l_ddot = ca.SX.sym("l"), ca.SX.sym("l_dot"), ca.SX.sym("l_ddot")
+    theta = ca.SX.sym("theta", len(THETA_NAMES))
     motion = ca.vertcat(l, l_dot, l_ddot)
-    xdot = reduced.xdot(x, motion)
-    inputs, names = [x, l, l_dot, l_ddot], ["x", "l", "l_dot", "l_ddot"]
+    table, _ = reduced._rhs_table
+    theta0 = theta_of(reduced.parent.system)
+    coefficients = ca.DM(table.coefficients)
+    for i, derivative in enumerate(reduced.theta_derivatives()):
+        coefficients = coefficients + (theta[i] - theta0[i]) * ca.DM(derivative)
+
+    def ode(state: Any, at: Any) -> Any:
+        return reduced.xdot(state, at, coefficients=coefficients)
+
+    xdot = ode(x, motion)
+    inputs, names = [x, l, l_dot, l_ddot, theta], ["x", "l", "l_dot", "l_ddot", "theta"]
     steps, h = ca.SX.sym("motion", 3, 3), ca.SX.sym("h")
     return {
         "ode": ca.Function("ode", inputs, [xdot], names, ["xdot"]),
         "ode_jac_x": ca.Function("ode_jac_x", inputs, [ca.jacobian(xdot, x)], names, ["dxdot_dx"]),
+        "ode_jac_theta": ca.Function(
+            "ode_jac_theta", inputs, [ca.jacobian(xdot, theta)], names, ["dxdot_dtheta"]
+        ),
         "energy": ca.Function(
-            "energy", inputs, [reduced.energy_expression(x, motion)], names, ["E"]
+            "energy", inputs[:4], [reduced.energy_expression(x, motion)], names[:4], ["E"]
         ),
         # motion: [l, l̇, l̈] at t, t + h/2, t + h as rows (3 x 3), as in the full export
+        # at the system's θ: the step a controller runs (θ in it would make the generated
+        # code five times longer for a derivative no step needs)
         "rk4_step": ca.Function(
             "rk4_step",
             [x, steps, h],
@@ -200,6 +217,9 @@ def write_export(
             ]
         else:
             lo, hi = reduced.range_m
+            theta = ", ".join(
+                f"{k} = {v:.10g}" for k, v in zip(THETA_NAMES, theta_of(system), strict=True)
+            )
             lines = [
                 f"{name}: the {system.name} cable model with n = {modes} trial functions of the "
                 f"{basis} basis in its lowest m = {reduced.m} frozen modes (CasADi {ca.__version__})",
@@ -207,6 +227,7 @@ def write_export(
                 f"State x = (eta_1..eta_m, eta_dot_1..eta_dot_m), q = Phi(l) eta. Valid for "
                 f"{lo:.6g} <= l <= {hi:.6g} m.",
                 f"RK4 (rk4_step) is stable for h <= {reduced.stable_step_s():.4g} s.",
+                f"The tables are first order in theta about this system's: theta = ({theta}).",
                 f"Build: gcc -O2 -fPIC -shared {name}.c -o {name}.so",
                 "",
             ]

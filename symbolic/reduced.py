@@ -36,6 +36,7 @@ how little, and what the reduction costs in displacement and energy, is measured
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from dataclasses import dataclass
 from typing import Any
@@ -47,10 +48,12 @@ from hoistcable.symbolic.cable import CableModel, end_force_of, rk4_next
 from hoistcable.symbolic.chebyshev import ChebyshevTable, fit_chebyshev
 from hoistcable.symbolic.errors import ParameterError
 
-__all__ = ["DEFAULT_REDUCED_MODES", "ReducedModel", "reduced_model"]
+__all__ = ["DEFAULT_REDUCED_MODES", "THETA_FIELDS", "ReducedModel", "reduced_model"]
 
 # m by target, chosen by measurement (benchmarks/RESULTS.md, the reduced model's accuracy)
 DEFAULT_REDUCED_MODES = {"prototype": 12, "model": 12}
+# θ of the exported Jacobians: the elevator's fields that the tables depend on
+THETA_FIELDS = ("linear_density_kg_m", "bending_stiffness_N_m2", "nominal_tension_N", "car_mass_kg")
 _LENGTH_MARGIN = 0.05  # the tables cover the system's travel and 5 % beyond each end
 _NODES = 64
 # where a block's series is cut, relative to its largest coefficient, and its highest
@@ -205,11 +208,12 @@ class ReducedModel:
         return out
 
     def _fit(
-        self, names: list[str], cut: float | None = None
+        self, names: list[str], cut: float | None = None, degrees: dict[str, int] | None = None
     ) -> tuple[ChebyshevTable, dict[str, slice]]:
         """One table of the blocks ``names``, each fitted on its own in log l (each block's
         series cut and error relative to its own largest entry), side by side; Λ always as
-        finely as the basis allows, so that the right-hand side and the energy share it."""
+        finely as the basis allows, so that the right-hand side and the energy share it. With
+        ``degrees`` each block has the degree it names (uncut), the table the highest."""
         frozen: dict[float, dict[str, np.ndarray]] = {}
 
         def at(l: float) -> dict[str, np.ndarray]:
@@ -222,14 +226,16 @@ class ReducedModel:
                 lambda ls, k=k: np.array([at(float(l))[k].ravel() for l in ls]),
                 self.range_m,
                 nodes=_NODES,
-                cut=_ENERGY_CUT if k == "lam" else (_CUT if cut is None else cut),
-                max_degree=_MAX_DEGREE,
+                cut=0.0
+                if degrees is not None
+                else (_ENERGY_CUT if k == "lam" else (_CUT if cut is None else cut)),
+                max_degree=_MAX_DEGREE if degrees is None else degrees[k],
                 log=True,
                 error_of="table",
             )
             for k in names
         ]
-        degree = max(b.degree for b in blocks)
+        degree = max(b.degree for b in blocks) if degrees is None else max(degrees.values())
         offsets, columns, start = {}, [], 0
         for k, b in zip(names, blocks, strict=True):
             coef = np.zeros((degree + 1, b.coefficients.shape[1]))
@@ -242,9 +248,14 @@ class ReducedModel:
 
     @functools.cached_property
     def _rhs_table(self) -> tuple[ChebyshevTable, dict[str, slice]]:
+        return self._rhs_fit()
+
+    def _rhs_fit(
+        self, degrees: dict[str, int] | None = None
+    ) -> tuple[ChebyshevTable, dict[str, slice]]:
         damped = bool(self.parent.damping_ratio)
         names = list(_shapes(self.m, self.n, True, damped))
-        table, offsets = self._fit(names)
+        table, offsets = self._fit(names, degrees=degrees)
         # L2 needs W' = (dW/ds) ds/dl, ds/dl = 2 / (l log(hi/lo)): dW/ds is the derivative
         # of W's fitted series, a block of its own
         dW = np.polynomial.chebyshev.chebder(table.coefficients[:, offsets["W"]])
@@ -253,6 +264,48 @@ class ReducedModel:
         offsets["dW_ds"] = slice(end, end + dW.shape[1])
         coef = np.hstack([table.coefficients, dW])
         return ChebyshevTable(table.range_m, coef, table.error, True), offsets
+
+    def _block_degrees(self) -> dict[str, int]:
+        """Each right-hand-side block's degree in :attr:`_rhs_table` (its last nonzero row)."""
+        table, offsets = self._rhs_table
+        degrees = {}
+        for name, columns in offsets.items():
+            if name == "dW_ds":
+                continue
+            rows = np.nonzero(np.any(table.coefficients[:, columns] != 0, axis=1))[0]
+            degrees[name] = int(rows.max()) if rows.size else 0
+        return degrees
+
+    def theta_derivatives(self, relative_step: float = 1e-4) -> list[np.ndarray]:
+        """d/dθ of the right-hand side's table coefficients, θ = (ρ, EI, T0, m_e) of
+        :data:`THETA_FIELDS`, by central differences of the whole construction at each
+        block's own degree (relative step ``relative_step``): the same basis, the vectors'
+        signs by the same rule, so the tables of θ ± δθ are those of one smooth family."""
+        table, _ = self._rhs_table
+        degrees = self._block_degrees()
+        system = self.parent.system
+        e = system.elevator
+        out = []
+        for name in THETA_FIELDS:
+            value = float(getattr(e, name))
+            step = relative_step * (value if value else 1.0)
+            coefs = []
+            for sign in (1, -1):
+                moved = dataclasses.replace(e, **{name: value + sign * step})
+                parent = CableModel(
+                    dataclasses.replace(system, elevator=moved),
+                    self.parent.n,
+                    self.parent.basis,
+                    tension=self.parent.tension_name,
+                    damping_ratio=self.parent.damping_ratio,
+                    **dict(self.parent.tension_options),
+                )
+                coef = ReducedModel(parent, self.m)._rhs_fit(degrees)[0].coefficients
+                padded = np.zeros_like(table.coefficients)
+                padded[: coef.shape[0]] = coef[: table.coefficients.shape[0]]
+                coefs.append(padded)
+            out.append((coefs[0] - coefs[1]) / (2 * step))
+        return out
 
     @functools.cached_property
     def _lift_table(self) -> tuple[ChebyshevTable, dict[str, slice]]:
@@ -339,12 +392,16 @@ class ReducedModel:
         return np.sqrt(np.abs(lam)) / (2 * np.pi)
 
     # -- the equations of motion --------------------------------------------------------
-    def xdot(self, x: Any, motion: Any, ends: Any | None = None) -> Any:
+    def xdot(
+        self, x: Any, motion: Any, ends: Any | None = None, coefficients: Any | None = None
+    ) -> Any:
         """dx/dt of x = (η, η̇) under motion = (l, l̇, l̈) (module docstring), with the force
-        of the moving ends when ``ends`` (the six END_INPUTS) is given; CasADi."""
+        of the moving ends when ``ends`` (the six END_INPUTS) is given; CasADi.
+        ``coefficients``: the table's coefficients as an expression (e.g. of θ, as
+        :func:`symbolic.export.reduced_export_functions` forms them) in place of its own."""
         m = self.m
         table, offsets = self._rhs_table
-        v = table.expression(motion[0])
+        v = table.expression(motion[0], coefficients)
 
         def get(name: str, rows: int, cols: int = 1) -> Any:
             block = v[offsets[name]]

@@ -12,7 +12,12 @@ import pytest
 
 from hoistcable.analysis.cli.commands import main
 from hoistcable.symbolic.cable import CableModel
-from hoistcable.symbolic.export import export_functions, theta_of, write_export
+from hoistcable.symbolic.export import (
+    export_functions,
+    reduced_export_functions,
+    theta_of,
+    write_export,
+)
 from hoistcable.symbolic.galerkin import modal_ode
 from hoistcable.symbolic.tension import top_of_car_tension
 
@@ -123,7 +128,7 @@ DRIVER = Path(__file__).resolve().parents[1] / "examples" / "rk4_driver.c"
 @pytest.mark.slow
 @pytest.mark.skipif(shutil.which("gcc") is None, reason="gcc is not installed")
 def test_exported_reduced_rk4_runs_the_papers_trip_in_c(case, tmp_path):
-    # the layered model reduced to 12 modes, exported; the example's C driver (gcc -O1:
+    # the layered model reduced to 12 modes, exported; the example's C driver (gcc -O0:
     # the generated step compiles in seconds) runs the prototype's
     # quintic trip with its RK4 step at 5 ms (within the stable step, 17 ms) and the
     # particle's displacement matches simulate's reduced method (CVODES at rtol 1e-8 on
@@ -144,7 +149,7 @@ def test_exported_reduced_rk4_runs_the_papers_trip_in_c(case, tmp_path):
     program = tmp_path / "driver"
     header = f'-DHEADER="{source.with_suffix(".h")}"'
     subprocess.run(
-        ["gcc", "-O1", header, str(DRIVER), str(source), "-o", str(program), "-lm"], check=True
+        ["gcc", "-O0", header, str(DRIVER), str(source), "-o", str(program), "-lm"], check=True
     )
     profile = named_profile(case, "quintic", "prototype")
     motion = car_motion(profile, e.initial_length_m)
@@ -190,3 +195,43 @@ def test_export_json_gives_the_reduced_step(tmp_path, capsys, case):
     want = 0.99 * 2 * np.sqrt(2) / (2 * np.pi * f6)
     assert summary["stable_step_s"] == pytest.approx(want, rel=1e-5)
     assert summary["stable_step_s"] > 5e-3
+
+
+@pytest.mark.slow
+def test_reduced_export_jacobian_in_theta_is_the_frequencies_derivative(case):
+    # at rest, the reduced ode's row of η̈_j in η_j is −λ_j (ω_j² of the frozen mode j), so
+    # its θ-Jacobian at x = e_j is −∂λ_j/∂θ. Independently, from the full model: by
+    # Hellmann-Feynman ∂λ_j/∂θ = v_jᵀ (∂K0/∂θ) v_j with K0 = c_E E + c_D D + c_F F, i.e.
+    # −v_jᵀ(c_D D + c_F F)v_j / ρ in ρ, v_jᵀ F v_j / (ρ l⁴) in EI, v_jᵀ D v_j / (ρ l²) in T0
+    # (the prototype's T0a at rest is T0) and 0 in m_e. The derivative's natural scale is
+    # λ_j/θ_i; the tables' central differences (step 1e-4 of θ_i) of Λ fitted to about 1e-8
+    # miss by about 1e-8 of it (measured 7e-9 in ρ and EI): 1e-6 allows 100x
+    from hoistcable.symbolic.reduced import reduced_model
+
+    system = case.prototype
+    parent = CableModel(system, 16, "layered")
+    reduced = reduced_model(parent, 5)
+    f = reduced_export_functions(reduced)["ode_jac_theta"]
+    theta = theta_of(system)
+    rho, EI = parent.linear_density_kg_m, parent.bending_stiffness_N_m2
+    D, F = parent.matrix("D"), parent.matrix("F")
+    for length in (37.3, 122.9):
+        _, V = parent.frozen_modes(length)
+        T0 = float(parent.top_of_car_tension(length, 0.0))
+        cD, cF = T0 / (rho * length**2), EI / (rho * length**4)
+        for j in range(5):
+            x = np.zeros(10)
+            x[j] = 1.0
+            jac = np.array(f(x, length, 0.0, 0.0, theta))[5 + j]
+            v = V[:, j]
+            want = -np.array(
+                [
+                    -(v @ (cD * D + cF * F) @ v) / rho,
+                    v @ F @ v / (rho * length**4),
+                    v @ D @ v / (rho * length**2),
+                    0.0,
+                ]
+            )
+            lam = v @ parent.rest_stiffness(length) @ v
+            scale = lam / np.array(theta)
+            assert np.all(np.abs(jac - want) <= 1e-6 * scale), (length, j, jac, want)
