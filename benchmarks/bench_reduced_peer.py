@@ -34,7 +34,6 @@ one call (this machine's timings scatter by tens of percent).
 from __future__ import annotations
 
 import argparse
-import bisect
 import os
 import platform
 import subprocess
@@ -45,6 +44,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 import scipy
+from bench_simulation import profile_motion
 from scipy.integrate import solve_ivp
 
 from hoistcable.planning.catalog import named_profile
@@ -58,28 +58,6 @@ from hoistcable.symbolic.tension import top_of_car_tension
 
 REFERENCE_MODES = 44
 REDUCED_PARENT_MODES = 40
-
-
-def profile_motion(profile, l0):
-    """(l, l̇, l̈) at a time, in plain Python over the profile's polynomial pieces."""
-    breaks = profile.breakpoints_s.tolist()
-    coeffs = [profile._derivatives[k].tolist() for k in range(3)]
-    end = profile.end_position_m
-
-    def motion(t: float) -> tuple[float, float, float]:
-        if t >= breaks[-1]:
-            return l0 - end, 0.0, 0.0
-        i = max(0, min(bisect.bisect_right(breaks, t) - 1, len(breaks) - 2))
-        tau = t - breaks[i]
-        out = []
-        for k in range(3):
-            acc = 0.0
-            for c in reversed(coeffs[k][i]):
-                acc = acc * tau + c
-            out.append(acc)
-        return l0 - out[0], -out[1], -out[2]
-
-    return motion
 
 
 class Peer:

@@ -32,6 +32,28 @@ from hoistcable.symbolic.trial_functions import modal_integrals
 TARGET_ACCURACY = 1e-6
 
 
+def profile_motion(profile, l0):
+    """(l, l̇, l̈) at a time, in plain Python over the profile's polynomial pieces."""
+    breaks = profile.breakpoints_s.tolist()
+    coeffs = [profile._derivatives[k].tolist() for k in range(3)]
+    end = profile.end_position_m
+
+    def motion(t: float) -> tuple[float, float, float]:
+        if t >= breaks[-1]:
+            return l0 - end, 0.0, 0.0
+        i = max(0, min(bisect.bisect_right(breaks, t) - 1, len(breaks) - 2))
+        tau = t - breaks[i]
+        out = []
+        for k in range(3):
+            acc = 0.0
+            for c in reversed(coeffs[k][i]):
+                acc = acc * tau + c
+            out.append(acc)
+        return l0 - out[0], -out[1], -out[2]
+
+    return motion
+
+
 def numpy_rhs(system, profile, n):
     """Right-hand side of Eq. (58) in numpy: five dense products, scalar coefficients."""
     m = modal_integrals(n)
@@ -56,22 +78,7 @@ def numpy_rhs(system, profile, n):
         ],
         2,
     )
-    breaks = profile.breakpoints_s.tolist()
-    coeffs = [profile._derivatives[k].tolist() for k in range(3)]
-    end = profile.end_position_m
-
-    def motion(t: float) -> tuple[float, float, float]:
-        if t >= breaks[-1]:
-            return l0 - end, 0.0, 0.0
-        i = max(0, min(bisect.bisect_right(breaks, t) - 1, len(breaks) - 2))
-        tau = t - breaks[i]
-        out = []
-        for k in range(3):
-            acc = 0.0
-            for c in reversed(coeffs[k][i]):
-                acc = acc * tau + c
-            out.append(acc)
-        return l0 - out[0], -out[1], -out[2]
+    motion = profile_motion(profile, l0)
 
     def f(t: float, x: np.ndarray) -> np.ndarray:
         l, ld, ldd = motion(t)
