@@ -202,10 +202,10 @@ def write_export(
         generator.generate(str(tmp) + os.sep)
         for key, f in functions.items():
             f.save(str(tmp / f"{key}.casadi"))
+        theta = ", ".join(
+            f"{k} = {v:.10g}" for k, v in zip(THETA_NAMES, theta_of(system), strict=True)
+        )
         if reduced is None:
-            theta = ", ".join(
-                f"{k} = {v:.10g}" for k, v in zip(THETA_NAMES, theta_of(system), strict=True)
-            )
             lines = [
                 f"{name}: the {system.name} cable model with n = {modes} trial functions of the "
                 f"{basis} basis (CasADi {ca.__version__})",
@@ -217,9 +217,6 @@ def write_export(
             ]
         else:
             lo, hi = reduced.range_m
-            theta = ", ".join(
-                f"{k} = {v:.10g}" for k, v in zip(THETA_NAMES, theta_of(system), strict=True)
-            )
             lines = [
                 f"{name}: the {system.name} cable model with n = {modes} trial functions of the "
                 f"{basis} basis in its lowest m = {reduced.m} frozen modes (CasADi {ca.__version__})",

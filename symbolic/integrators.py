@@ -442,7 +442,7 @@ class ReducedCvodes(Method):
 
         model, grid = trip.model, trip.grid
         reduced = reduced_model(model, settings.reduced_modes)
-        lengths, rates, _ = motion_on_grid(trip.motion, grid)
+        lengths, rates, accelerations = motion_on_grid(trip.motion, grid)
         lo, hi = reduced.range_m
         if lengths.min() < lo or lengths.max() > hi:
             raise ParameterError(
@@ -500,8 +500,7 @@ class ReducedCvodes(Method):
             {k: v for k, v in integrator.stats().items() if k in ("nsteps", "nfevals", "netfails")}
         )
         result = _finished(self, trip, states, stats)
-        motion = np.vstack(motion_on_grid(trip.motion, grid))
-        energy = reduced.energy_J(reduced_states, motion)
+        energy = reduced.energy_J(reduced_states, np.vstack([lengths, rates, accelerations]))
         return dataclasses.replace(result, energy_J=energy)
 
 

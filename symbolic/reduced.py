@@ -66,8 +66,9 @@ _MAX_DEGREE = 24
 _ENERGY_CUT = 1e-10
 
 
-def _shapes(m: int, n: int, ends: bool, damped: bool) -> dict[str, tuple[int, ...]]:
-    """The tabulated quantities of the right-hand side and their shapes, in table order."""
+def _shapes(m: int, damped: bool) -> dict[str, tuple[int, ...]]:
+    """The tabulated quantities of the right-hand side and their shapes, in table order
+    (the ends' projections always: one table serves fixed and moving ends)."""
     shapes: dict[str, tuple[int, ...]] = {
         "lam": (m,),
         "G1": (m, m),
@@ -76,8 +77,7 @@ def _shapes(m: int, n: int, ends: bool, damped: bool) -> dict[str, tuple[int, ..
         "W": (m, m),
         "tension": (2,),
     }
-    if ends:
-        shapes.update({k: (m, 2) for k in ("P0", "P1", "P2", "Q0", "Q1R")})
+    shapes.update({k: (m, 2) for k in ("P0", "P1", "P2", "Q0", "Q1R")})
     if damped:
         shapes.update({"omega": (m,), "Phig": (m,)})
     return shapes
@@ -254,7 +254,7 @@ class ReducedModel:
         self, degrees: dict[str, int] | None = None
     ) -> tuple[ChebyshevTable, dict[str, slice]]:
         damped = bool(self.parent.damping_ratio)
-        names = list(_shapes(self.m, self.n, True, damped))
+        names = list(_shapes(self.m, damped))
         table, offsets = self._fit(names, degrees=degrees)
         # L2 needs W' = (dW/ds) ds/dl, ds/dl = 2 / (l log(hi/lo)): dW/ds is the derivative
         # of W's fitted series, a block of its own
@@ -378,7 +378,7 @@ class ReducedModel:
         table, offsets = self._rhs_table
         lengths = np.atleast_1d(np.asarray(length_m, dtype=float))
         values = table.values(lengths)
-        shapes = _shapes(self.m, self.n, True, bool(self.parent.damping_ratio))
+        shapes = _shapes(self.m, bool(self.parent.damping_ratio))
         shapes["dW_ds"] = shapes["W"]
         out = {k: values[:, offsets[k]].reshape(-1, *shapes[k]) for k in offsets}
         lo, hi = self.range_m
