@@ -526,14 +526,20 @@ class ReducedModel:
         return Projection(reduced, energy, kept)
 
 
-@functools.lru_cache(maxsize=16)
-def _cached(parent_key: tuple, parent: CableModel, modes: int) -> ReducedModel:
-    return ReducedModel(parent, modes)
+# built reduced models by (the parent's key, m): a model equal to an earlier one (the same
+# system, basis, tension law and damping) reuses its tables and compiled code
+_BUILT: dict[tuple, ReducedModel] = {}
+_BUILT_KEPT = 16
 
 
 def reduced_model(parent: CableModel, modes: int | None = None) -> ReducedModel:
     """The :class:`ReducedModel` of ``parent`` with ``modes`` kept (default
-    :data:`DEFAULT_REDUCED_MODES` of its target), built once per parent and m."""
+    :data:`DEFAULT_REDUCED_MODES` of its target), built once per parent (by its key) and m."""
     if modes is None:
         modes = min(parent.n, DEFAULT_REDUCED_MODES.get(parent.system.name, 12))
-    return _cached(parent.key(), parent, modes)
+    key = (parent.key(), modes)
+    if key not in _BUILT:
+        while len(_BUILT) >= _BUILT_KEPT:
+            _BUILT.pop(next(iter(_BUILT)))
+        _BUILT[key] = ReducedModel(parent, modes)
+    return _BUILT[key]
