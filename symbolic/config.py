@@ -105,7 +105,7 @@ def _merge(base: dict[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
     return merged
 
 
-CASE_TABLES = ("prototype", "model", "building", "lab")
+CASE_TABLES = ("prototype", "model", "building", "lab", "operation")
 
 
 def case_from_mapping(data: Mapping[str, Any], name: str = "user") -> Case:
@@ -117,6 +117,7 @@ def case_from_mapping(data: Mapping[str, Any], name: str = "user") -> Case:
     top level chooses how profiles reach the model (:data:`~symbolic.scaling.MODEL_SCALINGS`).
     """
     from hoistcable.symbolic.building import building_from_mapping, default_building_table
+    from hoistcable.symbolic.operation import operation_from_mapping
 
     data = dict(data)
     base = data.pop("base", None)
@@ -133,6 +134,7 @@ def case_from_mapping(data: Mapping[str, Any], name: str = "user") -> Case:
             valid = ["base", "model_scaling", *CASE_TABLES]
             raise ParameterError.unknown_key(target, target, valid)
     lab = lab_from_mapping(data.get("lab", {}))
+    operation = operation_from_mapping(data.get("operation", {}))
     systems = {}
     for target in ("prototype", "model"):
         if target not in data:
@@ -149,6 +151,7 @@ def case_from_mapping(data: Mapping[str, Any], name: str = "user") -> Case:
         **systems,
         building=building_from_mapping(table),
         lab=lab,
+        operation=operation,
         builtin_tables=frozenset(CASE_TABLES) - given,
         model_scaling_given=scaling,
     )

@@ -282,10 +282,11 @@ class System:
 @dataclass(frozen=True, kw_only=True)
 class Case:
     """A prototype, the scaled model that represents it, the building the prototype runs
-    in and the lab the model is built in: everything a command needs, passed whole.
+    in, the lab the model is built in and how the lift is run under rope sway
+    (:class:`~symbolic.operation.Operation`): everything a command needs, passed whole.
 
     ``builtin_tables`` names the parts taken from the built-in paper case because the case
-    file gave none (``building``, ``lab``, ``model``, ``prototype``), so that an output can
+    file gave none (``building``, ``lab``, ``model``, ``operation``, ``prototype``), so that an output can
     say which of its numbers are not the user's. ``model_scaling`` is the one way the
     prototype's profiles are carried to the model (Eq. 51 or the Table 6 inputs; see
     :data:`~symbolic.scaling.MODEL_SCALINGS`), for the design checks, the servo tables and
@@ -297,6 +298,7 @@ class Case:
     model: System
     building: Any = None
     lab: Any = None
+    operation: Any = None
     builtin_tables: frozenset[str] = frozenset()
     model_scaling_given: str | None = None
 
@@ -314,6 +316,11 @@ class Case:
         if self.lab is None:
             object.__setattr__(self, "lab", paper_lab())
             builtin.add("lab")
+        if self.operation is None:
+            from hoistcable.symbolic.operation import Operation
+
+            object.__setattr__(self, "operation", Operation())
+            builtin.add("operation")
         object.__setattr__(self, "builtin_tables", frozenset(builtin))
         given = self.model_scaling_given
         if given is not None and given not in MODEL_SCALINGS:

@@ -386,6 +386,11 @@ class ReducedModel:
         out["L2"] = out["L2"] + out.pop("dW_ds") * ds_dl[:, None, None]
         return out
 
+    def eigenvalue_expression(self, length: Any) -> Any:
+        """Λ(l), the m frozen ω² [rad²/s²], from the table (CasADi)."""
+        table, offsets = self._rhs_table
+        return table.expression(length)[offsets["lam"]]
+
     def frozen_frequencies_Hz(self, length_m: float) -> np.ndarray:
         """The m frozen frequencies at ``length_m`` from the table [Hz]."""
         lam = self.tables(np.array([float(length_m)]))["lam"][0]

@@ -1468,6 +1468,11 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--trip-plot", metavar="FILE.png", help="draw the trips' envelopes (--trip)")
     p.add_argument("--force", action="store_true", help="replace an existing plot")
 
+    from hoistcable.analysis.monitor import command as monitor_command
+
+    p = command("monitor", monitor_command.HELP, monitor_command.run)
+    monitor_command.add_arguments(p)
+
     p = sub.add_parser(
         "sweep",
         help="a design sweep over cases and profiles on dask workers (see examples/sweep.toml)",
