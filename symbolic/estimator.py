@@ -325,7 +325,7 @@ class RopeEstimator:
         return ca.Function(
             "monitor_step",
             inputs,
-            [x, P, innovation],
+            [ca.densify(x), ca.densify(P), ca.densify(innovation)],
             ["x", "P", "z", "available", "car", "dt"],
             ["x_next", "P_next", "innovation"],
         )

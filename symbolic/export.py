@@ -42,6 +42,7 @@ from hoistcable.symbolic.reduced import ReducedModel, reduced_model
 
 __all__ = [
     "THETA_NAMES",
+    "write_monitor_export",
     "Export",
     "export_functions",
     "reduced_export_functions",
@@ -238,3 +239,75 @@ def write_export(
     if reduced is None:
         return Export(Path(directory), modes)
     return Export(Path(directory), modes, reduced.m, reduced.stable_step_s())
+
+
+_MONITOR_WRAPPER = """
+/* The monitor's step without allocation: static work arrays (one call at a time). The
+   state x ({n}) and its covariance P ({n} x {n}, column-major) are updated in place;
+   measurement and available ({k} each, available 1 where the sensor reported), the car's
+   (l, l_dot, l_ddot) at the step's start [m, m/s, m/s^2], dt <= {max_step:g} s.
+   Returns 0, or CasADi's nonzero flag. */
+int hoistcable_monitor_step(double *state, double *covariance, const double *measurement,
+                            const double *available, const double *car, double dt) {{
+  static casadi_real w[{sz_w}];
+  static casadi_int iw[{sz_iw}];
+  static casadi_real x_next[{n}], P_next[{nn}], innovation[{k1}];
+  const casadi_real *arg[{sz_arg}] = {{state, covariance, measurement, available, car, &dt}};
+  casadi_real *res[{sz_res}] = {{x_next, P_next, innovation}};
+  int flag = monitor_step(arg, res, iw, w, 0);
+  if (flag) return flag;
+  for (int i = 0; i < {n}; i++) state[i] = x_next[i];
+  for (int i = 0; i < {nn}; i++) covariance[i] = P_next[i];
+  return 0;
+}}
+"""
+
+
+def write_monitor_export(
+    step: ca.Function, directory: str | Path, *, max_step_s: float, force: bool = False
+) -> Path:
+    """Write ``hoistcable_monitor.c/.h`` (the monitor's ``monitor_step`` of
+    :attr:`~symbolic.estimator.RopeEstimator.step`, its tables as data, and
+    ``hoistcable_monitor_step``, the same with static work arrays) and a README into
+    ``directory``, whole or not at all."""
+    n = step.size1_in(0)
+    k = step.size1_in(2)
+    sizes = {
+        "n": n,
+        "nn": n * n,
+        "k": k,
+        "k1": max(k, 1),
+        "sz_w": max(step.sz_w(), 1),
+        "sz_iw": max(step.sz_iw(), 1),
+        "sz_arg": max(step.sz_arg(), 6),
+        "sz_res": max(step.sz_res(), 3),
+        "max_step": max_step_s,
+    }
+    name = "hoistcable_monitor"
+
+    def build(tmp: Path) -> None:
+        generator = ca.CodeGenerator(f"{name}.c", {"with_header": True})
+        generator.add(step)
+        generator.generate(str(tmp) + os.sep)
+        with (tmp / f"{name}.c").open("a", encoding="utf-8") as out:
+            out.write(_MONITOR_WRAPPER.format(**sizes))
+        with (tmp / f"{name}.h").open("a", encoding="utf-8") as out:
+            out.write(
+                "int hoistcable_monitor_step(double *state, double *covariance, "
+                "const double *measurement, const double *available, const double *car, "
+                "double dt);\n"
+            )
+        step.save(str(tmp / "monitor_step.casadi"))
+        (tmp / "README.txt").write_text(
+            f"{name}: the rope-sway monitor's Kalman step (CasADi {ca.__version__})\n\n"
+            f"State ({n}): the rope's modal coordinates eta and eta_dot, then the building's "
+            f"b [m] and b_dot [m/s].\nSensors: {k}, in the order given to the monitor.\n"
+            f"Build: gcc -O2 -c {name}.c\n\n"
+            "hoistcable_monitor_step(state, covariance, measurement, available, car, dt)\n"
+            f"monitor_step({', '.join(step.name_in())}) -> {', '.join(step.name_out())}\n"
+            "Advisory only: never a replacement for the lift's safety chain.\n",
+            encoding="utf-8",
+        )
+
+    write_folder_atomic(directory, build, force=force)
+    return Path(directory)

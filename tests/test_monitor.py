@@ -7,8 +7,10 @@ from __future__ import annotations
 import dataclasses
 import io
 import json
+import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -266,3 +268,62 @@ def test_monitor_bad_input_is_one_line(tmp_path):
     car.write_text("time_s,floor\n0,1\n")
     out = _cli("--building", str(building), "--car", str(car), "-o", str(existing))
     assert out.returncode == 2 and existing.read_text() == "keep"
+
+
+DRIVER = Path(__file__).parents[1] / "examples" / "monitor_driver.c"
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="gcc is not installed")
+def test_exported_step_in_c_matches_the_python_monitor(tmp_path):
+    """`monitor --export`: the generated C step (the tables as data, static work arrays),
+    compiled with gcc -O0 and run by the example's driver over 300 samples (the car
+    travelling through a rope sensor's reach, samples missing), against the step the Python
+    monitor runs on the same inputs: the same floating-point operations in another order,
+    so the state and covariance agree to 1e-9 of their largest entry."""
+    building = tmp_path / "b.csv"
+    building.write_text("time_s,acceleration_m_s2\n")
+    rope = tmp_path / "r.csv"
+    rope.write_text("time_s,displacement_m\n")
+    car = tmp_path / "car.csv"
+    car.write_text("time_s,floor\n")
+    folder = tmp_path / "c"
+    out = _cli(
+        "--building", str(building), "--car", str(car), "--rope-sensor", str(rope),
+        "--rope-sensor-height", "60", "--export", str(folder),
+    )  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    program = tmp_path / "driver"
+    subprocess.run(
+        ["gcc", "-O0", str(DRIVER), str(folder / "hoistcable_monitor.c"), "-I", str(folder),
+         "-o", str(program), "-lm"],
+        check=True,
+    )  # fmt: skip
+    case = paper_case()
+    b = case.building
+    monitor = Monitor(case, [Sensor("acceleration", 171.0, 0.005), Sensor("rope", 60.0, 0.005)])
+    x, P = monitor.estimator.initial()
+    rng = np.random.default_rng(7)
+    steps, dt = 300, 0.05
+    stream = [float(steps), float(x.size), 2.0, *x, *P.ravel(order="F")]
+    python = []
+    for s in range(steps):
+        t = s * dt
+        car = [
+            100.0 + 2.5 * t + 0.1 * t**2,
+            2.5 + 0.2 * t,
+            0.2,
+        ]  # the rope reaches 60 m at l = 111 m
+        z = [0.02 * np.sin(1.4 * t) + 1e-3 * rng.standard_normal(), 0.01 * np.cos(2 * t)]
+        available = [1.0, float(s % 3 != 0)]
+        stream += [*z, *available, *car, dt]
+        x, P, _ = monitor.step(x, P, z, available, car, dt)
+        x, P = np.asarray(x).ravel(), np.asarray(P)
+        python.append(np.concatenate([x, P.ravel(order="F")]))
+    run = subprocess.run(
+        [str(program)], input=np.array(stream).tobytes(), capture_output=True, check=True
+    )
+    c = np.frombuffer(run.stdout, dtype=float).reshape(steps, -1)
+    python = np.array(python)
+    scale = np.abs(python).max(axis=1, keepdims=True)
+    assert np.abs(c - python).max(axis=None) / scale.min() < 1e-9
+    assert b.machine_room_height_m - 60.0 > 100.0  # the sensor out of reach at the start

@@ -81,7 +81,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("-o", "--output", metavar="OUT.csv", help="write the rows here (whole)")
     p.add_argument("--state", action="store_true", help="add the modal state and variances")
     p.add_argument("--json", action="store_true", help="print a summary as JSON")
-    p.add_argument("--force", action="store_true", help="replace an existing -o")
+    p.add_argument(
+        "--export",
+        metavar="DIR",
+        help="write the monitor's step as C (hoistcable_monitor_step, no allocation) for these "
+        "sensors into DIR, in place of running it (the streams' headers give the sensors)",
+    )
+    p.add_argument("--force", action="store_true", help="replace an existing -o or --export")
 
 
 def _streams(args: argparse.Namespace, building) -> tuple[list[Stream], list[Sensor]]:
@@ -122,6 +128,16 @@ def run(args: argparse.Namespace) -> int:
     args.case = case
     streams, sensors = _streams(args, case.building)
     monitor = Monitor(case, sensors, load_kg=args.load, modes=args.reduced_modes)
+    if args.export:
+        from hoistcable.symbolic.export import write_monitor_export
+
+        step = monitor.estimator
+        write_monitor_export(step.step, args.export, max_step_s=step.max_step_s, force=args.force)
+        print(
+            f"wrote {args.export}: hoistcable_monitor_step for {len(sensors)} sensors",
+            file=sys.stderr,
+        )
+        return 0
     start = monitor.observability()
     described = ", ".join(f"{s.kind} at {s.height_m:g} m" for s in sensors)
     if not args.json:
