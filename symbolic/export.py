@@ -42,12 +42,12 @@ from hoistcable.symbolic.reduced import ReducedModel, reduced_model
 
 __all__ = [
     "THETA_NAMES",
-    "write_monitor_export",
     "Export",
     "export_functions",
     "reduced_export_functions",
     "theta_of",
     "write_export",
+    "write_monitor_export",
 ]
 
 THETA_NAMES = ("rho", "EI", "T0", "m_e")

@@ -21,6 +21,8 @@ give the shaft's, the sensors' and the operator's own values where there are any
                            per mode): the filter's trust in its own model of the rope
     initial_rope_sway_m    the rope's sway at the monitor's start (RMS per mode)
     monitor_modes          m, the rope modes the monitor keeps
+    max_jerk_m_s3          the jerk of the trip the monitor predicts to the destination (the
+                           car's velocity and acceleration limits are the prototype's)
 """
 
 from __future__ import annotations
@@ -52,6 +54,7 @@ class Operation(_Checked):
     rope_process_rms_m: float = _param("m", "nonnegative", default=0.005)
     initial_rope_sway_m: float = _param("m", default=0.01)
     monitor_modes: int = _param("", "count", default=6)
+    max_jerk_m_s3: float = _param("m/s^3", default=1.0)
 
     def _check_relations(self) -> None:
         for name in ("park_fraction", "building_damping_ratio"):

@@ -327,3 +327,66 @@ def test_exported_step_in_c_matches_the_python_monitor(tmp_path):
     scale = np.abs(python).max(axis=1, keepdims=True)
     assert np.abs(c - python).max(axis=None) / scale.min() < 1e-9
     assert b.machine_room_height_m - 60.0 > 100.0  # the sensor out of reach at the start
+
+
+def test_a_trip_towards_a_resonant_floor_is_predicted():
+    """The 330 m tower (examples/tower_330m.toml) swaying by 5 cm at its period, the car
+    parked at floor 40 (174 m of rope, off resonance) and then travelling down at 2 m/s:
+    with its destination, floor 1 (330 m, within the building's band), the monitor predicts
+    the sway the rope will build there; without, only the sway where the car is. Measured:
+    0.28 m against 0.027 m; the bound, 5x, asks that the trip is predicted at all."""
+    from hoistcable.symbolic.config import load_case
+
+    case = load_case(Path(__file__).parents[1] / "examples" / "tower_330m.toml")
+    b = case.building
+    w = 2 * np.pi / b.period_s
+    t = np.arange(0, 64, 0.05)
+
+    def run(destination: bool) -> list:
+        car = [(0.0, 156.0, 0.0, 0.0, 40.0)] + [
+            (s, 156.0 - 2.0 * (s - 60.0), -2.0, 0.0, 1.0) for s in np.arange(60.0, 64.0, 0.5)
+        ]
+        header = "time_s,height_m,velocity_m_s,acceleration_m_s2"
+        streams = [
+            _stream(
+                "building",
+                "b",
+                "time_s,acceleration_m_s2",
+                zip(t, -(w**2) * 0.05 * np.sin(w * t), strict=True),
+            ),
+            _stream(
+                "car",
+                "car",
+                header + (",destination_floor" if destination else ""),
+                [row if destination else row[:4] for row in car],
+            ),
+        ]
+        monitor = Monitor(case, [Sensor("acceleration", b.machine_room_height_m, 0.005)])
+        return list(monitor.run(merged(streams), streams))
+
+    standing, travelling = run(False)[-1], run(True)[-1]
+    assert travelling.predicted_peak_m > 5 * standing.predicted_peak_m
+    assert standing.decision == "normal" and travelling.decision == "park"
+
+
+def test_the_load_sets_the_ropes_tension():
+    """A load L in the paper's car (m_e = 756 kg): T0 grows by (m_e + L)/m_e, so at the
+    shortest rope (21 m, where the rope's own weight is ρgl/T0 = 3 % of the tension) the
+    first frequency grows like the taut string's √(T), within 2 % (measured 0.34 % below);
+    the load stream switches
+    the filter's model."""
+    case = paper_case()
+    monitor = Monitor(case, [Sensor("acceleration", 171.0, 0.005)])
+    empty = monitor.reduced.frozen_frequencies_Hz(21.0)[0]
+    mass = case.prototype.elevator.car_mass_kg
+    monitor.set_load(600.0)
+    loaded = monitor.reduced.frozen_frequencies_Hz(21.0)[0]
+    assert loaded / empty == pytest.approx(np.sqrt((mass + 600.0) / mass), rel=0.02)
+    streams = [
+        _stream("building", "b", "time_s,acceleration_m_s2", [(0.0, 0.0), (0.1, 0.0)]),
+        _stream("car", "car", "time_s,floor", [(0.0, 30.0)]),
+        _stream("load", "load", "time_s,load_kg", [(0.05, 300.0)]),
+    ]
+    monitor = Monitor(case, [Sensor("acceleration", 171.0, 0.005)])
+    list(monitor.run(merged(streams), streams))
+    assert monitor.load_kg == 300.0

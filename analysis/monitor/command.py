@@ -66,10 +66,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--load",
-        type=types.number("--load", 0.0, 1e6, "kg", open_low=False),
-        default=0.0,
-        metavar="KG",
-        help="the car's load, constant: it sets the rope's tension and so its frequencies",
+        default="0",
+        metavar="KG|FILE.csv",
+        help="the car's load, a constant or a stream (columns time_s, load_kg): it sets the "
+        "rope's tension and so its frequencies (default 0)",
     )
     p.add_argument(
         "--reduced-modes",
@@ -92,6 +92,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def _streams(args: argparse.Namespace, building) -> tuple[list[Stream], list[Sensor]]:
     sources = [*args.building, args.car, *(args.rope_sensor or [])]
+    if args.load_stream is not None:
+        sources.append(args.load_stream)
     if sources.count("-") > 1:
         raise ParameterError("-", "standard input", "can carry only one stream")
     heights = args.building_height or []
@@ -117,6 +119,8 @@ def _streams(args: argparse.Namespace, building) -> tuple[list[Stream], list[Sen
         streams.append(s)
         sensors.append(Sensor(kind, float(h), noise))
     streams.append(open_stream(args.car, "car", "--car", "car"))
+    if args.load_stream is not None:
+        streams.append(open_stream(args.load_stream, "load", "--load", "load"))
     for i, source in enumerate(args.rope_sensor or []):
         streams.append(open_stream(source, "rope", "--rope-sensor", f"rope sensor {i + 1}"))
         sensors.append(Sensor("rope", float(rope_heights[i]), op.rope_sensor_noise_m))
@@ -126,8 +130,14 @@ def _streams(args: argparse.Namespace, building) -> tuple[list[Stream], list[Sen
 def run(args: argparse.Namespace) -> int:
     case = load_case(args.config)
     args.case = case
+    try:
+        load_kg, args.load_stream = float(args.load), None
+    except ValueError:
+        load_kg, args.load_stream = 0.0, args.load
+    if args.load_stream is None and not (0 <= load_kg < 1e6):
+        raise ParameterError("--load", args.load, "must be a mass in [0, 1e6) kg or a CSV file")
     streams, sensors = _streams(args, case.building)
-    monitor = Monitor(case, sensors, load_kg=args.load, modes=args.reduced_modes)
+    monitor = Monitor(case, sensors, load_kg=load_kg, modes=args.reduced_modes)
     if args.export:
         from hoistcable.symbolic.export import write_monitor_export
 

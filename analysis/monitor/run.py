@@ -109,6 +109,11 @@ class _Car:
     rate_m_s: float
     acceleration_m_s2: float
     commanded: bool
+    destination_floor: float | None = None
+
+    @property
+    def moving(self) -> bool:
+        return self.rate_m_s != 0 or self.acceleration_m_s2 != 0
 
 
 class Monitor:
@@ -126,16 +131,14 @@ class Monitor:
     ) -> None:
         self.case = case
         self.operation = op = case.operation
-        self.building = b = case.building
+        self.building = case.building
         self.load_kg = float(load_kg)
-        system = building_system(case, load_kg)
-        parent = CableModel(system, PARENT_MODES, "layered", damping_ratio=b.damping_ratio)
-        self.reduced = reduced_model(parent, op.monitor_modes if modes is None else modes)
-        self.estimator = RopeEstimator(self.reduced, b, op, tuple(sensors), max_step_s=max_step_s)
+        self._modes = op.monitor_modes if modes is None else modes
+        self._sensors = tuple(sensors)
+        self._max_step_s = max_step_s
+        self._models: dict[float, tuple] = {}
+        self.set_load(self.load_kg)
         self.sensors = self.estimator.sensors
-        # CasADi's virtual machine: compiled, a step was only 2.3x faster (0.29 ms against
-        # 0.68 ms, the call's own overhead dominates) for a compilation of seconds per case
-        self.step = self.estimator.step
         self.rule = DecisionRule(op)
         self.x, self.P = self.estimator.initial()
         self.time_s: float | None = None
@@ -147,6 +150,26 @@ class Monitor:
         self.largest = {"displacement_m": 0.0, "time_s": None, "at_m": None}
         self._prediction = (-math.inf, 0.0)
         self.samples = 0
+
+    def set_load(self, load_kg: float) -> None:
+        """Run the filter on the rope with ``load_kg`` in the car (built once per load, to
+        the kilogram); the estimate carries over, the modes of the two tensions being
+        nearly the same."""
+        key = round(float(load_kg))
+        if key not in self._models:
+            b = self.building
+            system = building_system(self.case, key)
+            parent = CableModel(system, PARENT_MODES, "layered", damping_ratio=b.damping_ratio)
+            reduced = reduced_model(parent, self._modes)
+            estimator = RopeEstimator(
+                reduced, b, self.operation, self._sensors, max_step_s=self._max_step_s
+            )
+            self._models[key] = (reduced, estimator)
+        self.reduced, self.estimator = self._models[key]
+        # CasADi's virtual machine: compiled, a step was only 2.3x faster (0.29 ms against
+        # 0.68 ms, the call's own overhead dominates) for a compilation of seconds per case
+        self.step = self.estimator.step
+        self.load_kg = float(key)
 
     # -- the car -----------------------------------------------------------------------
     @property
@@ -189,7 +212,7 @@ class Monitor:
             acceleration, commanded = 0.0, False
         else:
             rate, acceleration, commanded = 0.0, 0.0, False
-        self.car = _Car(t, l, rate, acceleration, commanded)
+        self.car = _Car(t, l, rate, acceleration, commanded, values.get("destination_floor"))
 
     def car_at(self, time_s: float) -> np.ndarray:
         """(l, l̇, l̈) at ``time_s`` from the latest car sample, the acceleration held (the
@@ -238,9 +261,7 @@ class Monitor:
         ]
         if self.car is None:
             silent.append("no car position yet")
-        elif (
-            self.car.rate_m_s != 0 or self.car.acceleration_m_s2 != 0
-        ) and time_s - self.car.time_s > self.operation.max_gap_s:
+        elif self.car.moving and time_s - self.car.time_s > self.operation.max_gap_s:
             silent.append(f"the moving car's position is {time_s - self.car.time_s:.3g} s old")
         return "; ".join([*self.void.values(), *silent])
 
@@ -252,13 +273,22 @@ class Monitor:
         if stream.kind == "car":
             self._move_car(sample, stream.name)
             return None
+        if stream.kind == "load":
+            if sample.values is None or not 0 <= sample.values["load_kg"] < 1e6:
+                self.void["load"] = (
+                    f"line {sample.line} of the load: {sample.problem or 'not a mass'}"
+                )
+            else:
+                self.void.pop("load", None)
+                self.set_load(sample.values["load_kg"])
+            return None
         k = self._sensor_index(sample.stream, streams)
         t = sample.time_s
         self.void.pop(stream.name, None)
         if self.time_s is None:
             self.time_s = t
             for j, s in enumerate(streams):
-                if s.kind != "car":
+                if s.kind in ("building", "rope"):
                     self.last[j] = t
         if sample.values is None:
             self.void[stream.name] = f"line {sample.line} of {stream.name}: {sample.problem}"
@@ -280,6 +310,8 @@ class Monitor:
         sway, at, std = self.estimator.largest(self.x, self.P, l)
         if now - self._prediction[0] >= PREDICTION_INTERVAL_S:
             peak, _ = self.estimator.predicted_peak(self.x, l, self.operation.horizon_s)
+            if self.car is not None and self.car.moving and self.car.destination_floor:
+                peak = max(peak, self.trip_prediction(now))
             self._prediction = (now, peak)
         predicted = max(self._prediction[1], sway)
         void = self._void_reason(now, names)
@@ -301,7 +333,7 @@ class Monitor:
         )
 
     def _sensor_index(self, stream: int, streams: list[Stream]) -> int:
-        return sum(1 for s in streams[:stream] if s.kind != "car")
+        return sum(1 for s in streams[:stream] if s.kind in ("building", "rope"))
 
     def _record(self, decision: Decision, void: str, sway: float, at: float) -> None:
         if not self.decisions or self.decisions[-1].decision != decision.decision:
@@ -310,6 +342,52 @@ class Monitor:
             self.voids.append({"time_s": decision.time_s, "reason": void})
         if sway > self.largest["displacement_m"]:
             self.largest = {"displacement_m": sway, "time_s": decision.time_s, "at_m": at}
+
+    def trip_prediction(self, time_s: float) -> float:
+        """The largest |y − u_wall| the mean motion reaches if the car completes its trip:
+        ruckig's time-optimal trip from the car's state to its destination floor (the
+        prototype's velocity and acceleration limits, ``operation.max_jerk_m_s3``), the
+        estimate carried along it by the filter's own step, then standing at the
+        destination for the rest of the horizon."""
+        import ruckig
+
+        car, b, e = self.car, self.building, self.reduced.parent.system.elevator
+        here = self.car_at(time_s)
+        target = float(b.rope_length_m(car.destination_floor))
+        lo, hi = self.lengths_m
+        target = min(max(target, lo), hi)
+        inp = ruckig.InputParameter(1)
+        # positions as heights (up = −l), so the limits read as the car's
+        inp.current_position, inp.target_position = [-here[0]], [-target]
+        v_max, a_max = e.max_velocity_m_s, e.max_acceleration_m_s2
+        inp.current_velocity = [float(np.clip(-here[1], -v_max, v_max))]
+        inp.current_acceleration = [float(np.clip(-here[2], -a_max, a_max))]
+        inp.max_velocity, inp.max_acceleration = [v_max], [a_max]
+        inp.max_jerk = [self.operation.max_jerk_m_s3]
+        trajectory = ruckig.Trajectory(1)
+        try:
+            result = ruckig.Ruckig(1).calculate(inp, trajectory)
+        except (RuntimeError, ruckig.RuckigError):
+            return math.inf  # no trip to predict: the cautious reading
+        if result not in (ruckig.Result.Working, ruckig.Result.Finished):
+            return math.inf
+        duration = min(trajectory.duration, self.operation.horizon_s)
+        count = max(1, math.ceil(duration / self.estimator.max_step_s))
+        dt = duration / count
+        x, P = self.x, self.P
+        none = np.zeros(len(self.sensors))
+        peak = 0.0
+        for i in range(count):
+            position, velocity, acceleration = trajectory.at_time(i * dt)
+            motion = [-position[0], -velocity[0], -acceleration[0]]
+            x, P, _ = self.step(x, P, none, none, motion, dt)
+            x = np.asarray(x).ravel()
+            position, _, _ = trajectory.at_time((i + 1) * dt)
+            peak = max(peak, self.estimator.largest(x, np.asarray(P), -position[0])[0])
+        rest = self.operation.horizon_s - duration
+        if rest > 0:
+            peak = max(peak, self.estimator.predicted_peak(x, target, rest)[0])
+        return peak
 
     # -- parking -----------------------------------------------------------------------
     @functools.cached_property

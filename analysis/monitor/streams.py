@@ -6,8 +6,10 @@ Columns (a header line first, SI units):
 - building sensor: ``time_s`` and ``acceleration_m_s2`` or ``displacement_m``;
 - car: ``time_s`` and ``height_m`` (the car's floor level above the lowest served landing)
   or ``floor``; optionally the commanded ``velocity_m_s`` and ``acceleration_m_s2`` (upwards
-  positive), which the monitor takes in place of differences of the positions;
-- rope sensor: ``time_s`` and ``displacement_m`` (the rope relative to the shaft wall).
+  positive), which the monitor takes in place of differences of the positions, and the
+  trip's ``destination_floor``, from which it predicts the sway if the trip is completed;
+- rope sensor: ``time_s`` and ``displacement_m`` (the rope relative to the shaft wall);
+- the car's load: ``time_s`` and ``load_kg``.
 
 A line that cannot be read (too few fields, a value that is not a finite number) is not an
 error that stops the monitor: it arrives as a sample without values, and the monitor voids
@@ -31,8 +33,12 @@ __all__ = ["Sample", "Stream", "merged", "open_stream"]
 # stream kind -> (the columns it needs, one of each group; optional columns)
 COLUMNS = {
     "building": ((("time_s",), ("acceleration_m_s2", "displacement_m")), ()),
-    "car": ((("time_s",), ("height_m", "floor")), ("velocity_m_s", "acceleration_m_s2")),
+    "car": (
+        (("time_s",), ("height_m", "floor")),
+        ("velocity_m_s", "acceleration_m_s2", "destination_floor"),
+    ),
     "rope": ((("time_s",), ("displacement_m",)), ()),
+    "load": ((("time_s",), ("load_kg",)), ()),
 }
 
 
@@ -132,8 +138,8 @@ def merged(streams: list[Stream]) -> Iterator[Sample]:
     """All streams' samples in time order (each stream read as far as the merge needs, so
     standard input is processed line by line); a stream's sample that goes back in time
     arrives after its predecessor, where the monitor finds it out of order. At equal times the
-    car's sample comes first: the sensors' rows then see the car where it is."""
+    car's and the load's samples come first: the sensors' rows then see the car where it is."""
     return heapq.merge(
         *(s.samples(i) for i, s in enumerate(streams)),
-        key=lambda sample: (sample.time_s, streams[sample.stream].kind != "car"),
+        key=lambda sample: (sample.time_s, streams[sample.stream].kind not in ("car", "load")),
     )
