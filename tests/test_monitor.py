@@ -373,8 +373,7 @@ def test_the_load_sets_the_ropes_tension():
     """A load L in the paper's car (m_e = 756 kg): T0 grows by (m_e + L)/m_e, so at the
     shortest rope (21 m, where the rope's own weight is ρgl/T0 = 3 % of the tension) the
     first frequency grows like the taut string's √(T), within 2 % (measured 0.34 % below);
-    the load stream switches
-    the filter's model."""
+    the load stream switches the filter's model."""
     case = paper_case()
     monitor = Monitor(case, [Sensor("acceleration", 171.0, 0.005)])
     empty = monitor.reduced.frozen_frequencies_Hz(21.0)[0]
