@@ -96,3 +96,12 @@ def test_06_drive_tables(tmp_path):
     assert number_after(out.split("model_quintic_cam_poly5.csv:")[1], "error") < 1e-6
     # the quintic's 0.7904 s as seven POLYNOM segments, one a region: eight points join them
     assert "model_quintic_cam_poly5.csv: 8 rows" in out
+
+
+def test_07_rope_sway_monitor(tmp_path):
+    """The rope at resonance keeps swinging, and grows, after the building's shaking has
+    passed its peak (60 s): its largest estimated displacement comes later, and the
+    monitor has parked the car."""
+    out = run("07_rope_sway_monitor.py", str(tmp_path))
+    assert "advisory only" in out and " park " in out
+    assert number_after(out, "m at") > 60.0
