@@ -199,7 +199,7 @@ class Monitor:
         self.void.pop("car", None)
         if not lo * (1 - 1e-9) <= l <= hi * (1 + 1e-9):
             self.void["car"] = (
-                f"{name} puts the car at a rope length of {l:.4g} m, outside the served "
+                f"the {name} stream puts the car at a rope length of {l:.4g} m, outside the served "
                 f"floors' {lo:.4g}-{hi:.4g} m"
             )
             l = min(max(l, lo), hi)
@@ -413,7 +413,15 @@ class Monitor:
         floor = self.park_floor(length_m)
         if floor is None:
             return "; no served floor is outside the building's band: stop at the nearest"
-        return f"; park at floor {floor} (its rope's modes outside ±{DEFAULT_BAND:g} of the building's)"
+        here = (
+            abs(float(self.building.rope_length_m(floor)) - length_m)
+            < 0.5 * self.building.floor_height_m
+        )
+        where = ", where the car is" if here else ""
+        return (
+            f"; park at floor {floor}{where} (its rope's modes outside ±{DEFAULT_BAND:g} of the "
+            "building's)"
+        )
 
     # -- whole runs --------------------------------------------------------------------
     def run(self, samples: Iterable[Sample], streams: list[Stream]) -> Iterator[MonitorRow]:
