@@ -27,7 +27,7 @@ test: $(VENV)/.installed-test
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(MAKE) layers
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n 2 --dist loadfile
 
 # The layer contract is checked on the installed package (the layers live in three folders
 # that only the install joins under hoistcable), away from the source tree.

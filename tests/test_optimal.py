@@ -89,15 +89,17 @@ def test_a_failed_solve_raises_where_asked(case):
 def test_integral_and_min_time(case, result):
     integral = optimize_profile(case.prototype, objective="integral", **SMALL)
     assert integral.success and integral.profile.duration_s == pytest.approx(38.0)
-    # a binding bound: 1 % less energy than the warm start; it holds at the optimum
-    bound = 0.99 * result.quintic_residual_energy_nlp_J
+    # a binding bound: 10 % less energy than the warm start; it holds at the optimum, which
+    # takes longer than the fastest feasible trip below (measured 40.9 s; at 1 % less, IPOPT
+    # took its 300 iterations for the same check)
+    bound = 0.9 * result.quintic_residual_energy_nlp_J
     tight = optimize_profile(case.prototype, objective="min-time", energy_max_J=bound, **SMALL)
-    assert tight.residual_energy_nlp_J <= bound * (1 + 1e-6)
+    assert tight.success and tight.residual_energy_nlp_J <= bound * (1 + 1e-6)
     # a loose bound: the fastest feasible trip on this grid, never quicker than ruckig's
     # time-optimal 37.56 s at the same limits (a law); quicker than the quintic's 38 s is
     # measured (37.64 s on this grid of 40 jerk steps)
     loose = optimize_profile(case.prototype, objective="min-time", energy_max_J=10 * bound, **SMALL)
-    assert 37.5555 < loose.profile.duration_s < 38.0
+    assert 37.5555 < loose.profile.duration_s < 38.0 < tight.profile.duration_s
 
 
 def test_bad_inputs(case):

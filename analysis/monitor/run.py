@@ -24,6 +24,7 @@ import functools
 import math
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -317,7 +318,9 @@ class Monitor:
         void = self._void_reason(now, names)
         decision = self.rule.decide(now, sway, predicted, void)
         if decision.decision == "park" and not void:
-            decision = dataclasses.replace(decision, reason=decision.reason + self._park_text(l))
+            decision = dataclasses.replace(
+                decision, reason=decision.reason + self._park_text(now, l)
+            )
         self._record(decision, void, sway, at)
         variance = np.diag(self.P)
         return MonitorRow(
@@ -343,22 +346,16 @@ class Monitor:
         if sway > self.largest["displacement_m"]:
             self.largest = {"displacement_m": sway, "time_s": decision.time_s, "at_m": at}
 
-    def trip_prediction(self, time_s: float) -> float:
-        """The largest |y − u_wall| the mean motion reaches if the car completes its trip:
-        ruckig's time-optimal trip from the car's state to its destination floor (the
-        prototype's velocity and acceleration limits, ``operation.max_jerk_m_s3``), the
-        estimate carried along it by the filter's own step, then standing at the
-        destination for the rest of the horizon."""
+    def _trip(self, time_s: float, target_m: float) -> Any:
+        """ruckig's time-optimal trip from the car's state at ``time_s`` to the rope length
+        ``target_m`` under the prototype's velocity and acceleration limits and
+        ``operation.max_jerk_m_s3`` (positions as heights, up = −l), or None."""
         import ruckig
 
-        car, b, e = self.car, self.building, self.reduced.parent.system.elevator
+        e = self.reduced.parent.system.elevator
         here = self.car_at(time_s)
-        target = float(b.rope_length_m(car.destination_floor))
-        lo, hi = self.lengths_m
-        target = min(max(target, lo), hi)
         inp = ruckig.InputParameter(1)
-        # positions as heights (up = −l), so the limits read as the car's
-        inp.current_position, inp.target_position = [-here[0]], [-target]
+        inp.current_position, inp.target_position = [-here[0]], [-target_m]
         v_max, a_max = e.max_velocity_m_s, e.max_acceleration_m_s2
         inp.current_velocity = [float(np.clip(-here[1], -v_max, v_max))]
         inp.current_acceleration = [float(np.clip(-here[2], -a_max, a_max))]
@@ -368,9 +365,24 @@ class Monitor:
         try:
             result = ruckig.Ruckig(1).calculate(inp, trajectory)
         except (RuntimeError, ruckig.RuckigError):
-            return math.inf  # no trip to predict: the cautious reading
+            return None
         if result not in (ruckig.Result.Working, ruckig.Result.Finished):
-            return math.inf
+            return None
+        return trajectory
+
+    def trip_prediction(self, time_s: float) -> float:
+        """The largest |y − u_wall| the mean motion reaches if the car completes its trip:
+        ruckig's time-optimal trip from the car's state to its destination floor (the
+        prototype's velocity and acceleration limits, ``operation.max_jerk_m_s3``), the
+        estimate carried along it by the filter's own step, then standing at the
+        destination for the rest of the horizon."""
+        target = min(
+            max(float(self.building.rope_length_m(self.car.destination_floor)), self.lengths_m[0]),
+            self.lengths_m[1],
+        )
+        trajectory = self._trip(time_s, target)
+        if trajectory is None:
+            return math.inf  # no trip to predict: the cautious reading
         duration = min(trajectory.duration, self.operation.horizon_s)
         count = max(1, math.ceil(duration / self.estimator.max_step_s))
         dt = duration / count
@@ -409,18 +421,22 @@ class Monitor:
             return None
         return int(floors[int(np.argmin(np.abs(lengths - length_m)))])
 
-    def _park_text(self, length_m: float) -> str:
+    def _park_text(self, time_s: float, length_m: float) -> str:
         floor = self.park_floor(length_m)
         if floor is None:
             return "; no served floor is outside the building's band: stop at the nearest"
-        here = (
-            abs(float(self.building.rope_length_m(floor)) - length_m)
-            < 0.5 * self.building.floor_height_m
-        )
-        where = ", where the car is" if here else ""
+        target = float(self.building.rope_length_m(floor))
+        if abs(target - length_m) < 0.5 * self.building.floor_height_m:
+            where = ", where the car is"
+        else:
+            trip = self._trip(time_s, target) if self.car is not None else None
+            reach = "" if trip is None else f", {trip.duration:.3g} s away at the car's limits"
+            where = (
+                f" ({abs(target - length_m):.3g} m {'up' if target < length_m else 'down'}{reach})"
+            )
         return (
-            f"; park at floor {floor}{where} (its rope's modes outside ±{DEFAULT_BAND:g} of the "
-            "building's)"
+            f"; park at floor {floor}{where}: its rope's modes are outside ±{DEFAULT_BAND:g} of "
+            "the building's"
         )
 
     # -- whole runs --------------------------------------------------------------------
