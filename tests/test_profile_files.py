@@ -61,21 +61,22 @@ def test_profile_file_records_its_case(tmp_path, capsys):
     ],
 )
 def test_paper_quintic_refused_for_another_travel(tmp_path, capsys, monkeypatch, command):
-    path = _saved(tmp_path, capsys)
-    monkeypatch.chdir(tmp_path)
-    assert main([*command, "--config", TOWER, "--kind", str(path)]) == 2
+    _saved(tmp_path, capsys)
+    monkeypatch.chdir(tmp_path)  # a short path: the message shortens a long value
+    assert main([*command, "--config", TOWER, "--kind", "p.json"]) == 2
     captured = capsys.readouterr()
     lines = _errors(captured.err)
-    assert len(lines) == 1 and lines[0].startswith(f"hoistcable: error: --kind = '{path}'")
+    assert len(lines) == 1 and lines[0].startswith("hoistcable: error: --kind = 'p.json'")
     assert "578 m" in lines[0] and "150 m" in lines[0]  # expected, and what the file says
     assert captured.out == "" and not (tmp_path / "table.csv").exists()
 
 
-def test_profile_of_the_other_target_is_refused(tmp_path, capsys):
-    path = _saved(tmp_path, capsys, "--target", "model")
-    assert main(["simulate", "--kind", str(path), "--target", "prototype"]) == 2
+def test_profile_of_the_other_target_is_refused(tmp_path, capsys, monkeypatch):
+    _saved(tmp_path, capsys, "--target", "model")
+    monkeypatch.chdir(tmp_path)  # a short path: the message shortens a long value
+    assert main(["simulate", "--kind", "p.json", "--target", "prototype"]) == 2
     lines = _errors(capsys.readouterr().err)
-    assert len(lines) == 1 and lines[0].startswith(f"hoistcable: error: --kind = '{path}'")
+    assert len(lines) == 1 and lines[0].startswith("hoistcable: error: --kind = 'p.json'")
     assert "must be a profile of the prototype" in lines[0] and "the model" in lines[0]
 
 
