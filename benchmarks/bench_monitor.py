@@ -70,9 +70,9 @@ def expm_filter(
     out = []
     for i in range(t.size):
         dt = t[i] - t[i - 1] if i else 0.0
-        F, G = (np.asarray(v) for v in est._matrices([length_m, 0.0, 0.0]))
+        F, G = (np.asarray(v) for v in est.joint([length_m, 0.0, 0.0]))
         Qc = np.diag(np.asarray(est.noise_intensity(length_m)).ravel())
-        H, _ = (np.asarray(v) for v in est._measurement_function(length_m))
+        H, _ = (np.asarray(v) for v in est.measurement_function(length_m))
         block = np.zeros((2 * N, 2 * N))
         block[:N, :N], block[:N, N:], block[N:, N:] = -F, G @ Qc @ G.T, F.T
         E = scipy.linalg.expm(block * dt)

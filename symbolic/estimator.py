@@ -186,7 +186,7 @@ class RopeEstimator:
         return ca.vertcat(rope, x[2 * m + 1], b_ddot)
 
     @functools.cached_property
-    def _matrices(self) -> ca.Function:
+    def joint(self) -> ca.Function:
         """``joint(motion) -> (F, G)``: ẋ = F x + G (w, v)."""
         x = ca.SX.sym("x", self.size)
         motion = ca.SX.sym("motion", 3)
@@ -286,7 +286,7 @@ class RopeEstimator:
         ]
         x, P, z, available, car, dt = inputs
         h = dt / self.substeps
-        joint = self._matrices
+        joint = self.joint
         eye = ca.SX.eye(N)
 
         def car_at(tau: Any) -> Any:
@@ -348,14 +348,14 @@ class RopeEstimator:
 
     def frozen_matrix(self, length_m: float) -> np.ndarray:
         """F of the joint model with the car standing at ``length_m``."""
-        F, _ = self._matrices(ca.DM([length_m, 0.0, 0.0]))
+        F, _ = self.joint(ca.DM([length_m, 0.0, 0.0]))
         return np.asarray(F)
 
     def observability(self, length_m: float, reported: np.ndarray | None = None) -> Observability:
         """PBH test of each rope mode at ``length_m`` with the car standing, with the
         sensors that can measure there (and, given ``reported``, that report)."""
         F = self.frozen_matrix(length_m)
-        H, reach = (np.asarray(v) for v in self._measurement_function(length_m))
+        H, reach = (np.asarray(v) for v in self.measurement_function(length_m))
         mask = reach[:, 0] if reported is None else reach[:, 0] * reported
         H = H * mask[:, None]
         m = self.m
@@ -376,7 +376,8 @@ class RopeEstimator:
         return Observability(float(length_m), observable, hidden, forgetting, building)
 
     @functools.cached_property
-    def _measurement_function(self) -> ca.Function:
+    def measurement_function(self) -> ca.Function:
+        """``measurement(l) -> (H, reach)`` of :meth:`measurement` (SX)."""
         length = ca.SX.sym("l")
         H, reach = self.measurement(length)
         return ca.Function("measurement", [length], [H, reach])

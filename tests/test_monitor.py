@@ -389,3 +389,22 @@ def test_the_load_sets_the_ropes_tension():
     monitor = Monitor(case, [Sensor("acceleration", 171.0, 0.005)])
     list(monitor.run(merged(streams), streams))
     assert monitor.load_kg == 300.0
+
+
+def test_a_rope_sensor_out_of_reach_voids_the_estimate():
+    """A rope sensor alone, 100 m up (the rope reaches it for l >= 71 m), the car at floor
+    40 (54 m of rope): nothing can be measured, so the estimate is void and the decision
+    cautious; with the car at floor 1 (171 m) the sensor sees the rope."""
+    case = paper_case()
+
+    def last(floor: int):
+        streams = [
+            _stream("car", "car", "time_s,floor", [(0.0, floor)]),
+            _stream("rope", "r", "time_s,displacement_m", [(0.0, 0.0), (0.1, 0.0)]),
+        ]
+        monitor = Monitor(case, [Sensor("rope", 100.0, 0.005)])
+        return list(monitor.run(merged(streams), streams))[-1]
+
+    blind, seeing = last(40), last(1)
+    assert blind.decision == "reduced-speed" and "out of the rope's reach" in blind.reason
+    assert seeing.decision == "normal"

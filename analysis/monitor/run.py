@@ -316,6 +316,10 @@ class Monitor:
             self._prediction = (now, peak)
         predicted = max(self._prediction[1], sway)
         void = self._void_reason(now, names)
+        _, reach = self.estimator.measurement_function(l)
+        if not np.any(np.asarray(reach)):
+            blind = "no sensor can measure with the car here: the rope sensors are out of the rope's reach"
+            void = f"{void}; {blind}" if void else blind
         decision = self.rule.decide(now, sway, predicted, void)
         if decision.decision == "park" and not void:
             decision = dataclasses.replace(
