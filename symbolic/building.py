@@ -166,12 +166,6 @@ class Building(_Checked):
         """u_car / u_top = φ(z_car) / φ(z_top) at a floor."""
         return self.shape(self.floor_level_m(floor)) / self.shape(self.machine_room_height_m)
 
-    def with_options(self, **changes: Any) -> Building:
-        """A copy with the fields given (None values are ignored), checked again."""
-        values = {name: getattr(self, name) for name in self.__dataclass_fields__}
-        values.update({k: v for k, v in changes.items() if v is not None})
-        return Building(**values)
-
     def scaled(self, length_ratio: float, time_ratio: float) -> Building:
         """The laboratory counterpart: lengths times ``length_ratio`` (l0m/l0p), the period
         times ``time_ratio`` (Eq. 7); floors, shape and ζ carried over."""

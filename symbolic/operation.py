@@ -78,12 +78,6 @@ class Operation(_Checked):
         """The displacement from which the decision is park [m]."""
         return self.park_fraction * self.clearance_m
 
-    def with_options(self, **changes: Any) -> Operation:
-        """A copy with the fields given (None values are ignored), checked again."""
-        values = {name: getattr(self, name) for name in self.__dataclass_fields__}
-        values.update({k: v for k, v in changes.items() if v is not None})
-        return Operation(**values)
-
 
 def operation_from_mapping(data: Any) -> Operation:
     """The ``[operation]`` table of a case file (one-line errors ``operation.NAME``)."""

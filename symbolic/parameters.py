@@ -97,6 +97,12 @@ class _Checked:
     def _check_relations(self) -> None:
         """Checks between fields; overridden where there are any."""
 
+    def with_options(self, **changes: Any) -> Any:
+        """A copy with the fields given (None values are ignored), checked again."""
+        values = {f.name: getattr(self, f.name) for f in fields(self)}  # type: ignore[arg-type]
+        values.update({k: v for k, v in changes.items() if v is not None})
+        return type(self)(**values)
+
 
 @dataclass(frozen=True, kw_only=True)
 class Elevator(_Checked):
