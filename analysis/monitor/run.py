@@ -5,10 +5,11 @@ Each sample of a building or rope sensor moves the estimate to its time
 the car's latest position and rate, then update with the sample) and gives one row: the
 largest rope displacement relative to the shaft wall and where, the largest that the mean
 motion reaches over the horizon with the car standing where it is, and the decision
-(:mod:`analysis.monitor.decisions`). A car sample moves the car. The estimate is void,
-and the decision cautious, while a stream is silent for longer than ``max_gap_s``, after an
-unreadable line or a sample that goes back in time, before the first car position and while
-the car is reported outside the served floors.
+(:mod:`analysis.monitor.decisions`); with the car's destination, the largest if it
+completes its trip too. A car or load sample moves the car or switches the model. The
+estimate is void, and the decision cautious, for the reasons of ``docs/monitor.md``: a
+silent stream, an unreadable line, a sample that goes back in time, no car position yet,
+a car outside the served floors, no sensor that can measure.
 
 The monitor is advisory: it never replaces the lift's safety chain.
 
@@ -77,7 +78,8 @@ def building_system(case: Case, load_kg: float = 0.0) -> System:
 
 @dataclass(frozen=True)
 class MonitorRow:
-    """One output row (:data:`COLUMNS`), with the estimate's state and variances."""
+    """One output row (:data:`COLUMNS`), with the standard deviation of the largest
+    displacement there, the estimate's state and its variances (``--state``)."""
 
     time_s: float
     rope_max_displacement_m: float
@@ -99,7 +101,8 @@ class MonitorRow:
             '"' + self.reason.replace('"', "'") + '"',
         ]
         if state:
-            out += [f"{v:.6g}" for v in self.state] + [f"{v:.6g}" for v in self.variance]
+            numbers = [self.std_m, *self.state, *self.variance]
+            out += [f"{v:.6g}" for v in numbers]
         return out
 
 
@@ -109,7 +112,6 @@ class _Car:
     length_m: float
     rate_m_s: float
     acceleration_m_s2: float
-    commanded: bool
     destination_floor: float | None = None
 
     @property
@@ -207,13 +209,11 @@ class Monitor:
         if "velocity_m_s" in values:  # commanded, upwards positive: l̇ = −v
             rate = -values["velocity_m_s"]
             acceleration = -values.get("acceleration_m_s2", 0.0)
-            commanded = True
         elif self.car is not None and t > self.car.time_s:
-            rate = (l - self.car.length_m) / (t - self.car.time_s)
-            acceleration, commanded = 0.0, False
+            rate, acceleration = (l - self.car.length_m) / (t - self.car.time_s), 0.0
         else:
-            rate, acceleration, commanded = 0.0, 0.0, False
-        self.car = _Car(t, l, rate, acceleration, commanded, values.get("destination_floor"))
+            rate, acceleration = 0.0, 0.0
+        self.car = _Car(t, l, rate, acceleration, values.get("destination_floor"))
 
     def car_at(self, time_s: float) -> np.ndarray:
         """(l, l̇, l̈) at ``time_s`` from the latest car sample, the acceleration held (the
@@ -454,7 +454,7 @@ class Monitor:
         m = self.reduced.m
         names = [f"eta_{j}" for j in range(1, m + 1)] + [f"eta_dot_{j}" for j in range(1, m + 1)]
         names += ["building_m", "building_m_s"]
-        return names + [f"var_{n}" for n in names]
+        return ["rope_max_std_m", *names, *(f"var_{n}" for n in names)]
 
     def summary(self, streams: list[Stream], start: Observability) -> dict:
         return {
