@@ -62,7 +62,7 @@ _OUTPUT_POINTS = 81  # points along the rope for its largest displacement
 
 @dataclass(frozen=True)
 class Sensor:
-    """One measured stream: its kind (:data:`SENSOR_KINDS`), height above the lowest floor's
+    """One measured stream: its kind (:data:`SENSOR_KINDS`), height above floor 1's
     level [m] and noise RMS (in its own unit)."""
 
     kind: str

@@ -38,15 +38,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         type=height,
         default=None,
         metavar="M",
-        help="the height of each --building sensor above the lowest floor's level, in their "
-        "order (default: the machine room)",
+        help="the height of each --building sensor above floor 1's level, in their order "
+        "(default: the machine room)",
     )
     p.add_argument(
         "--car",
         required=True,
         metavar="FILE.csv",
         help="the car: columns time_s and height_m (above the lowest served landing) or "
-        "floor; optionally the commanded velocity_m_s and acceleration_m_s2 (upwards)",
+        "floor; optionally the commanded velocity_m_s and acceleration_m_s2 (upwards) and "
+        "the trip's destination_floor",
     )
     p.add_argument(
         "--rope-sensor",
@@ -62,7 +63,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         type=types.number("--rope-sensor-height", 0.0, 1e4, "m", open_low=False),
         default=None,
         metavar="M",
-        help="the height of each --rope-sensor above the lowest floor's level, in their order",
+        help="the height of each --rope-sensor above floor 1's level, in their order",
     )
     p.add_argument(
         "--load",
