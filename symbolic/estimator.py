@@ -151,6 +151,21 @@ class RopeEstimator:
                     s.height_m,
                     f"must be in [0, {building.height_m:g}] m, within the building",
                 )
+            reach = self.z_top - s.height_m  # the rope reaches a rope sensor for l >= reach
+            if s.kind == "rope" and reach <= 0:
+                raise ParameterError(
+                    "--rope-sensor-height",
+                    s.height_m,
+                    f"must be below the machine room ({self.z_top:g} m), where the rope runs",
+                )
+            longest = reduced.parent.system.elevator.initial_length_m
+            if s.kind == "rope" and reach >= longest:
+                raise ParameterError(
+                    "--rope-sensor-height",
+                    s.height_m,
+                    f"must be above the car's lowest position ({self.z_top - longest:g} m): "
+                    "the rope never reaches it",
+                )
 
     # -- the model ---------------------------------------------------------------------
     def ratio(self, height: Any) -> Any:
@@ -218,14 +233,7 @@ class RopeEstimator:
             if s.kind != "rope":
                 continue
             reach = self.z_top - s.height_m  # the rope reaches the sensor for l >= reach
-            if reach >= hi:
-                raise ParameterError(
-                    "--rope-sensor-height",
-                    s.height_m,
-                    f"must be above the car's lowest position ({self.z_top - hi:g} m): "
-                    "the rope never reaches it",
-                )
-            start = max(lo, 1.0001 * reach) if reach > 0 else lo
+            start = max(lo, 1.0001 * reach)
 
             def row(ls: np.ndarray, reach: float = reach) -> np.ndarray:
                 Phi, _ = self.reduced.lift_matrices(ls)

@@ -408,3 +408,12 @@ def test_a_rope_sensor_out_of_reach_voids_the_estimate():
     blind, seeing = last(40), last(1)
     assert blind.decision == "reduced-speed" and "out of the rope's reach" in blind.reason
     assert seeing.decision == "normal"
+
+
+def test_a_rope_sensor_must_be_where_the_rope_runs():
+    """At or above the machine room (171 m) the rope is not there; below the car's lowest
+    position (150 m under the sheave, floor 1) the rope never reaches the sensor."""
+    case = paper_case()
+    for height in (171.0, 0.0):
+        with pytest.raises(ParameterError, match="--rope-sensor-height"):
+            Monitor(case, [Sensor("rope", height, 0.005)])
