@@ -33,7 +33,11 @@ from typing import Any
 from hoistcable.symbolic.errors import ParameterError
 from hoistcable.symbolic.parameters import _Checked, _param
 
-__all__ = ["Operation", "operation_from_mapping"]
+__all__ = ["MONITOR_PARENT_MODES", "Operation", "operation_from_mapping"]
+
+# the monitor's rope model: the layered basis's frozen frequencies to 1e-7 at this n (the
+# sway study's), reduced to monitor_modes
+MONITOR_PARENT_MODES = 22
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -57,15 +61,28 @@ class Operation(_Checked):
     max_jerk_m_s3: float = _param("m/s^3", default=1.0)
 
     def _check_relations(self) -> None:
-        for name in ("park_fraction", "building_damping_ratio"):
-            if not getattr(self, name) < 1 + (name == "park_fraction") * 1e-12:
-                bound = "(0, 1]" if name == "park_fraction" else "(0, 1)"
-                raise ParameterError(name, getattr(self, name), f"must be in {bound}")
+        if self.park_fraction > 1:
+            raise ParameterError(
+                "park_fraction",
+                self.park_fraction,
+                "must be in (0, 1]: a fraction of the clearance",
+            )
+        if self.building_damping_ratio >= 1:
+            raise ParameterError(
+                "building_damping_ratio", self.building_damping_ratio, "must be in (0, 1)"
+            )
         if self.reduced_speed_fraction >= self.park_fraction:
             raise ParameterError(
                 "reduced_speed_fraction",
                 self.reduced_speed_fraction,
                 f"must be < park_fraction = {self.park_fraction}",
+            )
+        if self.monitor_modes > MONITOR_PARENT_MODES:
+            raise ParameterError(
+                "monitor_modes",
+                self.monitor_modes,
+                f"must be a whole number in [1, {MONITOR_PARENT_MODES}], the modes of the "
+                "monitor's rope model",
             )
 
     @property

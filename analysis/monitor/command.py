@@ -13,6 +13,7 @@ from hoistcable.symbolic.config import load_case
 from hoistcable.symbolic.errors import ParameterError
 from hoistcable.symbolic.estimator import Sensor
 from hoistcable.symbolic.files import write_text_atomic
+from hoistcable.symbolic.operation import MONITOR_PARENT_MODES
 
 __all__ = ["add_arguments", "run"]
 
@@ -74,7 +75,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--reduced-modes",
-        type=types.count("--reduced-modes", 1, 22, "the monitor's parent has 22"),
+        type=types.count(
+            "--reduced-modes", 1, MONITOR_PARENT_MODES, "the modes of the monitor's rope model"
+        ),
         default=None,
         metavar="M",
         help="rope modes the monitor keeps (default [operation] monitor_modes, 6)",

@@ -13,7 +13,8 @@ a car outside the served floors, no sensor that can measure.
 
 The monitor is advisory: it never replaces the lift's safety chain.
 
-The rope model: the layered basis of :data:`PARENT_MODES` functions (the sway study's),
+The rope model: the layered basis of
+:data:`~symbolic.operation.MONITOR_PARENT_MODES` functions (the sway study's),
 reduced to ``operation.monitor_modes`` frozen modes, over the rope lengths of the building's
 served floors, the car's mass and the tension with the constant ``load_kg``.
 """
@@ -35,6 +36,7 @@ from hoistcable.analysis.sway.study import DEFAULT_BAND
 from hoistcable.symbolic.cable import CableModel
 from hoistcable.symbolic.errors import ParameterError
 from hoistcable.symbolic.estimator import Observability, RopeEstimator, Sensor
+from hoistcable.symbolic.operation import MONITOR_PARENT_MODES
 from hoistcable.symbolic.parameters import Case, System
 from hoistcable.symbolic.reduced import reduced_model
 
@@ -52,7 +54,6 @@ COLUMNS = (
     "decision",
     "reason",
 )
-PARENT_MODES = 22  # the layered basis's frozen frequencies to 1e-7 (the sway study's)
 PREDICTION_INTERVAL_S = 1.0  # the horizon's prediction is renewed at most this often
 
 
@@ -162,7 +163,9 @@ class Monitor:
         if key not in self._models:
             b = self.building
             system = building_system(self.case, key)
-            parent = CableModel(system, PARENT_MODES, "layered", damping_ratio=b.damping_ratio)
+            parent = CableModel(
+                system, MONITOR_PARENT_MODES, "layered", damping_ratio=b.damping_ratio
+            )
             reduced = reduced_model(parent, self._modes)
             estimator = RopeEstimator(
                 reduced, b, self.operation, self._sensors, max_step_s=self._max_step_s
