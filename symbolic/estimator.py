@@ -144,6 +144,8 @@ class RopeEstimator:
         self.zeta_b = operation.building_damping_ratio
         self.z_top = building.machine_room_height_m
         self._phi_top = float(building.shape(self.z_top))
+        longest = reduced.parent.system.elevator.initial_length_m
+        reach = []
         for s in self.sensors:
             if not 0 <= s.height_m <= building.height_m:
                 raise ParameterError(
@@ -151,21 +153,26 @@ class RopeEstimator:
                     s.height_m,
                     f"must be in [0, {building.height_m:g}] m, within the building",
                 )
-            reach = self.z_top - s.height_m  # the rope reaches a rope sensor for l >= reach
-            if s.kind == "rope" and reach <= 0:
+            if s.kind != "rope":
+                reach.append(0.0)
+                continue
+            length = self.z_top - s.height_m  # the rope reaches the sensor for l >= this
+            if length <= 0:
                 raise ParameterError(
                     "--rope-sensor-height",
                     s.height_m,
                     f"must be below the machine room ({self.z_top:g} m), where the rope runs",
                 )
-            longest = reduced.parent.system.elevator.initial_length_m
-            if s.kind == "rope" and reach >= longest:
+            if length >= longest:
                 raise ParameterError(
                     "--rope-sensor-height",
                     s.height_m,
                     f"must be above the car's lowest position ({self.z_top - longest:g} m): "
                     "the rope never reaches it",
                 )
+            reach.append(length)
+        # per sensor, the shortest rope length at which it can measure (0: always)
+        self.reach_m = tuple(reach)
 
     # -- the model ---------------------------------------------------------------------
     def ratio(self, height: Any) -> Any:
@@ -223,16 +230,16 @@ class RopeEstimator:
 
     # -- the sensors -------------------------------------------------------------------
     @functools.cached_property
-    def _rope_rows(self) -> dict[int, tuple[Any, float]]:
-        """For each rope sensor: (the table of l^(−1/2) ψ(ξ)ᵀ Φ(l) over the lengths that
-        reach it, the shortest such length)."""
+    def _rope_rows(self) -> dict[int, Any]:
+        """For each rope sensor: the table of l^(−1/2) ψ(ξ)ᵀ Φ(l) over the lengths that
+        reach it."""
         out = {}
         basis = self.reduced.parent.basis
         lo, hi = self.reduced.range_m
         for k, s in enumerate(self.sensors):
             if s.kind != "rope":
                 continue
-            reach = self.z_top - s.height_m  # the rope reaches the sensor for l >= reach
+            reach = self.reach_m[k]
             start = max(lo, 1.0001 * reach)
 
             def row(ls: np.ndarray, reach: float = reach) -> np.ndarray:
@@ -241,7 +248,7 @@ class RopeEstimator:
                 psi = np.array([basis.evaluate(np.array([x]), 0)[0] for x in xi])
                 return np.einsum("kn,knm->km", psi, Phi) / np.sqrt(ls)[:, None]
 
-            out[k] = (fit_chebyshev(row, (start, hi), cut=1e-10, log=True), reach)
+            out[k] = fit_chebyshev(row, (start, hi), cut=1e-10, log=True)
         return out
 
     def measurement(self, length: Any) -> tuple[Any, Any]:
@@ -261,7 +268,7 @@ class RopeEstimator:
                 row = ca.horzcat(ca.DM.zeros(1, 2 * m), ca.DM([[float(self.ratio(s.height_m)), 0]]))
                 ok = 1
             else:
-                table, l_reach = self._rope_rows[k]
+                table = self._rope_rows[k]
                 xi = (self.z_top - s.height_m) / length
                 h1 = 3 * xi**2 - 2 * xi**3  # the shift's σ1 (shift_functions)
                 car_ratio = self.ratio(self.z_top - length)
@@ -272,7 +279,7 @@ class RopeEstimator:
                     b_row,
                     0,
                 )
-                ok = length >= l_reach
+                ok = length >= self.reach_m[k]
             rows.append(row)
             reach.append(ok)
         return ca.vertcat(*rows), ca.vertcat(*reach)
@@ -359,16 +366,16 @@ class RopeEstimator:
         F, _ = self.joint(ca.DM([length_m, 0.0, 0.0]))
         return np.asarray(F)
 
-    def observability(self, length_m: float, reported: np.ndarray | None = None) -> Observability:
+    def observability(self, length_m: float) -> Observability:
         """PBH test of each rope mode at ``length_m`` with the car standing, with the
-        sensors that can measure there (and, given ``reported``, that report)."""
+        sensors that can measure there."""
         F = self.frozen_matrix(length_m)
         H, reach = (np.asarray(v) for v in self.measurement_function(length_m))
-        mask = reach[:, 0] if reported is None else reach[:, 0] * reported
+        mask = reach[:, 0]
         H = H * mask[:, None]
         m = self.m
         lam, V = np.linalg.eig(F[: 2 * m, : 2 * m])  # the rope's block: its own modes
-        order = np.argsort(np.abs(lam.imag) + 1e-300 * lam.real)
+        order = np.argsort(np.abs(lam.imag), kind="stable")
         observable, hidden, forgetting = [], [], {}
         scale = np.linalg.norm(H) if H.size else 0.0
         # a rope mode's eigenvector of the joint F: the rope block's vector, building part 0

@@ -231,11 +231,11 @@ class Monitor:
         return np.array([l, rate, c.acceleration_m_s2])
 
     # -- the estimate ------------------------------------------------------------------
-    def observability(self, reported: np.ndarray | None = None) -> Observability:
+    def observability(self) -> Observability:
         """Which rope modes the sensors see with the car where it is (at the longest rope
         before the first car sample)."""
         l = self.car.length_m if self.car is not None else self.lengths_m[1]
-        return self.estimator.observability(l, reported)
+        return self.estimator.observability(l)
 
     def _advance(self, time_s: float, measurement: np.ndarray, available: np.ndarray) -> None:
         """Predict to ``time_s`` in steps of at most ``max_step_s``, updating at the end."""
@@ -319,8 +319,7 @@ class Monitor:
             self._prediction = (now, peak)
         predicted = max(self._prediction[1], sway)
         void = self._void_reason(now, names)
-        _, reach = self.estimator.measurement_function(l)
-        if not np.any(np.asarray(reach)):
+        if all(l < reach for reach in self.estimator.reach_m):
             blind = "no sensor can measure with the car here: the rope sensors are out of the rope's reach"
             void = f"{void}; {blind}" if void else blind
         decision = self.rule.decide(now, sway, predicted, void)
