@@ -249,6 +249,11 @@ def test_monitor_reads_standard_input_line_by_line(tmp_path):
     assert len(lines) == 1 + len(times)
     assert "went back in time" in lines[4] and ",reduced-speed," in lines[4]
     assert "advisory" in out.stderr and "not observable" in out.stderr
+    load = tmp_path / "load.csv"
+    load.write_text("time_s,load_kg\n0,200\n")
+    summary = _cli("--building", "-", "--car", str(car), "--load", str(load), "--json", stdin=text)
+    assert summary.returncode == 0, summary.stderr
+    assert json.loads(summary.stdout)["model"]["load_kg"] == 200.0
     summary = _cli("--building", "-", "--car", str(car), "--json", stdin=text)
     data = json.loads(summary.stdout)
     assert data["observability"]["observable_modes"] == []

@@ -292,7 +292,7 @@ class Monitor:
         if self.time_s is None:
             self.time_s = t
             for j, s in enumerate(streams):
-                if s.kind in ("building", "rope"):
+                if s.is_sensor:
                     self.last[j] = t
         if sample.values is None:
             self.void[stream.name] = f"line {sample.line} of {stream.name}: {sample.problem}"
@@ -342,7 +342,7 @@ class Monitor:
         )
 
     def _sensor_index(self, stream: int, streams: list[Stream]) -> int:
-        return sum(1 for s in streams[:stream] if s.kind in ("building", "rope"))
+        return sum(1 for s in streams[:stream] if s.is_sensor)
 
     def _record(self, decision: Decision, void: str, sway: float, at: float) -> None:
         if not self.decisions or self.decisions[-1].decision != decision.decision:
@@ -468,9 +468,7 @@ class Monitor:
                     "height_m": sensor.height_m,
                     "noise": sensor.noise,
                 }
-                for s, sensor in zip(
-                    [s for s in streams if s.kind != "car"], self.sensors, strict=True
-                )
+                for s, sensor in zip([s for s in streams if s.is_sensor], self.sensors, strict=True)
             ],
             "model": {
                 "reduced_modes": self.reduced.m,

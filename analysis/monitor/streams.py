@@ -66,6 +66,11 @@ class Stream:
     lines: Iterator[str]
 
     @property
+    def is_sensor(self) -> bool:
+        """A building or rope sensor's stream (a row each sample), not the car's or load's."""
+        return self.kind in ("building", "rope")
+
+    @property
     def measured(self) -> str:
         """The building sensor's or car's column that carries the value."""
         groups, _ = COLUMNS[self.kind]
