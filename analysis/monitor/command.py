@@ -14,6 +14,7 @@ from hoistcable.symbolic.errors import ParameterError
 from hoistcable.symbolic.estimator import Sensor
 from hoistcable.symbolic.files import write_text_atomic
 from hoistcable.symbolic.operation import MONITOR_PARENT_MODES
+from hoistcable.symbolic.parameters import Case
 
 __all__ = ["add_arguments", "run"]
 
@@ -94,10 +95,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--force", action="store_true", help="replace an existing -o or --export")
 
 
-def _streams(args: argparse.Namespace, building) -> tuple[list[Stream], list[Sensor]]:
+def _streams(
+    args: argparse.Namespace, case: Case, load_stream: str | None
+) -> tuple[list[Stream], list[Sensor]]:
     sources = [*args.building, args.car, *(args.rope_sensor or [])]
-    if args.load_stream is not None:
-        sources.append(args.load_stream)
+    if load_stream is not None:
+        sources.append(load_stream)
     if sources.count("-") > 1:
         raise ParameterError("-", "standard input", "can carry only one stream")
     heights = args.building_height or []
@@ -112,7 +115,7 @@ def _streams(args: argparse.Namespace, building) -> tuple[list[Stream], list[Sen
             len(rope_heights),
             f"must be given once for each --rope-sensor ({len(args.rope_sensor or [])})",
         )
-    op = args.case.operation
+    op, building = case.operation, case.building
     streams, sensors = [], []
     for i, source in enumerate(args.building):
         name = f"building sensor {i + 1}"
@@ -123,8 +126,8 @@ def _streams(args: argparse.Namespace, building) -> tuple[list[Stream], list[Sen
         streams.append(s)
         sensors.append(Sensor(kind, float(h), noise))
     streams.append(open_stream(args.car, "car", "--car", "car"))
-    if args.load_stream is not None:
-        streams.append(open_stream(args.load_stream, "load", "--load", "load"))
+    if load_stream is not None:
+        streams.append(open_stream(load_stream, "load", "--load", "load"))
     for i, source in enumerate(args.rope_sensor or []):
         streams.append(open_stream(source, "rope", "--rope-sensor", f"rope sensor {i + 1}"))
         sensors.append(Sensor("rope", float(rope_heights[i]), op.rope_sensor_noise_m))
@@ -133,14 +136,13 @@ def _streams(args: argparse.Namespace, building) -> tuple[list[Stream], list[Sen
 
 def run(args: argparse.Namespace) -> int:
     case = load_case(args.config)
-    args.case = case
     try:
-        load_kg, args.load_stream = float(args.load), None
+        load_kg, load_stream = float(args.load), None
     except ValueError:
-        load_kg, args.load_stream = 0.0, args.load
-    if args.load_stream is None and not (0 <= load_kg < 1e6):
+        load_kg, load_stream = 0.0, args.load
+    if load_stream is None and not (0 <= load_kg < 1e6):
         raise ParameterError("--load", args.load, "must be a mass in [0, 1e6) kg or a CSV file")
-    streams, sensors = _streams(args, case.building)
+    streams, sensors = _streams(args, case, load_stream)
     monitor = Monitor(case, sensors, load_kg=load_kg, modes=args.reduced_modes)
     if args.export:
         from hoistcable.symbolic.export import write_monitor_export

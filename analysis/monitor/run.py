@@ -138,11 +138,10 @@ class Monitor:
         self.building = case.building
         self.load_kg = float(load_kg)
         self._modes = op.monitor_modes if modes is None else modes
-        self._sensors = tuple(sensors)
+        self.sensors = tuple(sensors)
         self._max_step_s = max_step_s
         self._models: dict[float, tuple] = {}
         self.set_load(self.load_kg)
-        self.sensors = self.estimator.sensors
         self.rule = DecisionRule(op)
         self.x, self.P = self.estimator.initial()
         self.time_s: float | None = None
@@ -168,7 +167,7 @@ class Monitor:
             )
             reduced = reduced_model(parent, self._modes)
             estimator = RopeEstimator(
-                reduced, b, self.operation, self._sensors, max_step_s=self._max_step_s
+                reduced, b, self.operation, self.sensors, max_step_s=self._max_step_s
             )
             self._models[key] = (reduced, estimator)
         self.reduced, self.estimator = self._models[key]
@@ -240,7 +239,7 @@ class Monitor:
     def _advance(self, time_s: float, measurement: np.ndarray, available: np.ndarray) -> None:
         """Predict to ``time_s`` in steps of at most ``max_step_s``, updating at the end."""
         k = len(self.sensors)
-        t = self.time_s if self.time_s is not None else time_s
+        t = self.time_s
         total = time_s - t
         count = max(1, math.ceil(total / self.estimator.max_step_s - 1e-9))
         dt = total / count
