@@ -3,6 +3,7 @@ without the stiff boundary layers, a pinned tensioned beam in sines under DOP853
 
     OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/bench_reduced_peer.py
         [--target prototype] [--peer-modes 20,80] [--reduced-modes 12,16,20]
+        [--methods reduced,magnus]
 
 The peer. A clamped beam under tension T behaves, away from its ends, like a pinned one on a
 span shortened by δ = √(EI/T) at each end (the width of the clamped boundary layer). So the
@@ -19,10 +20,12 @@ rtol 1e-8, atol 1e-10 times the largest initial modal amplitude, a vectorised nu
 right-hand side. Its initial state is Eq. (62) projected on the span's sines, its energy
 Eq. (61) over the span (the layers' share is left out), its particle at x = l − d.
 
-The project's side: ``simulate(..., method="reduced")`` on the layered basis of 40 functions
-in its lowest ``--reduced-modes`` frozen modes, rtol 1e-6, each m after a warm-up call that
-builds and compiles the reduced model (its time is printed apart; a model compiled by an
-earlier run is read from the disk cache, so the warm-up is then short).
+The project's side: ``simulate(..., method=M)`` for each of ``--methods`` (``reduced``:
+CVODES at rtol 1e-6; ``magnus``: the Magnus method at its default step) on the layered
+basis of 40 functions in its lowest ``--reduced-modes`` frozen modes, each m after a
+warm-up call that builds and compiles the reduced model (its time is printed apart; a
+model compiled by an earlier run is read from the disk cache, so the warm-up is then
+short).
 
 Accuracy of both against the converged reference of ``bench_convergence.py`` (layered n = 44,
 the Gauss method at an eighth of its default step, computed once per run): max |Δy| / max |y|
@@ -192,6 +195,7 @@ def main() -> None:
     parser.add_argument("--target", default="prototype")
     parser.add_argument("--peer-modes", default="20,80")
     parser.add_argument("--reduced-modes", default="12,16,20")
+    parser.add_argument("--methods", default="reduced,magnus")
     args = parser.parse_args()
     header(sys.argv)
 
@@ -242,23 +246,26 @@ def main() -> None:
         dy, dE = errors(*peers[small], *peers[large])
         rows.append((f"peer n = {small} against peer n = {large}", float("nan"), dy, dE, ""))
 
-    if "reduced" not in METHODS:
-        print("this hoistcable has no reduced method: its rows are left out")
-    else:
-        parent = CableModel(system, REDUCED_PARENT_MODES, "layered")
+    parent = CableModel(system, REDUCED_PARENT_MODES, "layered")
+    for method in args.methods.split(","):
+        if method not in METHODS:
+            print(f"this hoistcable has no {method} method: its rows are left out")
+            continue
+        options = {"rtol": 1e-6} if method == "reduced" else {}
         for m in (int(v) for v in args.reduced_modes.split(",")):
             started = time.perf_counter()
-            simulate(parent, motion, end, method="reduced", reduced_modes=m, rtol=1e-6)
+            simulate(parent, motion, end, method=method, reduced_modes=m, **options)
             warm = time.perf_counter() - started
             started = time.perf_counter()
-            run = simulate(parent, motion, end, method="reduced", reduced_modes=m, rtol=1e-6)
+            run = simulate(parent, motion, end, method=method, reduced_modes=m, **options)
             wall = time.perf_counter() - started
             dy, dE = errors(run.particle_displacement_m, run.energy_J)
-            note = f"warm-up {warm:.2f} s, nfev {run.stats.get('nfevals', '?')}"
+            note = f"warm-up {warm:.2f} s, steps {run.stats.get('nsteps', '?')}"
             if not run.success:
                 note += ", FAILED: " + run.message
-            rows.append((f"reduced, layered {REDUCED_PARENT_MODES} -> m = {m}", wall, dy, dE, note))
-            print(f"reduced m = {m}: {wall:.2f} s ({note})", flush=True)
+            label = f"{method}, layered {REDUCED_PARENT_MODES} -> m = {m}"
+            rows.append((label, wall, dy, dE, note))
+            print(f"{label}: {wall:.2f} s ({note})", flush=True)
 
     peer_small = next((r[1] for r in rows if r[0].startswith("peer, sines")), float("nan"))
     print()

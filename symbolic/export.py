@@ -38,7 +38,7 @@ from hoistcable.symbolic.cable import CableModel
 from hoistcable.symbolic.errors import ParameterError
 from hoistcable.symbolic.files import write_folder_atomic
 from hoistcable.symbolic.parameters import System
-from hoistcable.symbolic.reduced import ReducedModel, reduced_model
+from hoistcable.symbolic.reduced import EXPORT_REDUCED_MODES, ReducedModel, reduced_model
 
 __all__ = [
     "THETA_NAMES",
@@ -179,13 +179,15 @@ def write_export(
     """Write ``hoistcable_<target>_n<N>[_<basis>][_m<M>].c/.h``, one ``.casadi`` file a
     function and a README into ``directory``, whole or not at all (built in a temporary
     folder, then renamed); an existing folder needs ``force``. A stiff basis is exported
-    reduced to ``reduced_modes`` (default :data:`~symbolic.reduced.DEFAULT_REDUCED_MODES`);
+    reduced to ``reduced_modes`` (default :data:`~symbolic.reduced.EXPORT_REDUCED_MODES`, at
+    most the parent's n);
     ``reduced_modes`` for another basis is refused."""
     model = CableModel(system, modes, basis)
     suffix = "" if basis == "clamped" else f"_{basis}"
     reduced = None
     if model.basis.stiff:
-        reduced = reduced_model(model, reduced_modes)
+        m = min(EXPORT_REDUCED_MODES, modes) if reduced_modes is None else reduced_modes
+        reduced = reduced_model(model, m)
         functions = reduced_export_functions(reduced)
         suffix += f"_m{reduced.m}"
     elif reduced_modes is not None:

@@ -14,6 +14,7 @@ the two registries.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import re
 import time
 from collections.abc import Callable
@@ -46,12 +47,14 @@ __all__ = [
     "Integration",
     "Method",
     "ReducedCvodes",
+    "ReducedMagnus",
     "RightHandSide",
     "Settings",
     "Trip",
     "default_method",
     "ends_on_grid",
     "gauss_step_s",
+    "magnus_step_s",
     "method_for",
     "motion_on_grid",
 ]
@@ -373,6 +376,17 @@ def _step_of_coefficients(
     return step, per_step
 
 
+def _fixed_steps(grid: np.ndarray, h_max: float, most: int) -> tuple[int, float]:
+    """The steps an output interval of the uniform ``grid`` and their length: the largest
+    that divides the interval and is at most ``h_max``; at most ``most`` steps in all."""
+    interval = float(grid[1] - grid[0])
+    substeps = max(1, int(np.ceil(interval / h_max - 1e-9)))
+    steps = substeps * (grid.size - 1)
+    if steps > most:
+        raise ParameterError("step_s", h_max, f"needs {steps} steps: at most {most:,}")
+    return substeps, interval / substeps
+
+
 class Gauss(Method):
     """The two-stage Gauss-Legendre method (order 4, A-stable, symplectic) with a fixed
     step: the largest that divides each output interval and is at most ``step_s`` (default
@@ -394,12 +408,8 @@ class Gauss(Method):
         h_max = gauss_step_s(model, float(lengths.min())) if step_s is None else step_s
         if not h_max > 0:
             raise ParameterError("step_s", step_s, "must be > 0 [s]")
-        interval = float(grid[1] - grid[0])
-        substeps = max(1, int(np.ceil(interval / h_max - 1e-9)))
+        substeps, h = _fixed_steps(grid, h_max, 50_000_000)
         steps = substeps * (grid.size - 1)
-        if steps > 50_000_000:
-            raise ParameterError("step_s", h_max, f"needs {steps} steps: at most 5e7")
-        h = interval / substeps
         starts = grid[0] + h * np.arange(steps)
         stage_times = np.empty(2 * steps)
         stage_times[0::2], stage_times[1::2] = starts + GAUSS_C[0] * h, starts + GAUSS_C[1] * h
@@ -424,6 +434,53 @@ class Gauss(Method):
 _REDUCED_FLAGS = ("-O1",)
 
 
+@dataclass(frozen=True)
+class _ReducedTrip:
+    """A trip on the reduced model: the model, the motion on the output grid and the start
+    projected on the kept modes."""
+
+    reduced: Any
+    lengths: np.ndarray
+    rates: np.ndarray
+    accelerations: np.ndarray
+    start: Any  # symbolic.reduced.Projection
+
+    @classmethod
+    def of(cls, trip: Trip, settings: Settings) -> _ReducedTrip:
+        """The reduced model of the trip's model with ``settings.reduced_modes`` kept; a
+        ParameterError when the motion leaves its tables."""
+        from hoistcable.symbolic.reduced import reduced_model
+
+        reduced = reduced_model(trip.model, settings.reduced_modes)
+        lengths, rates, accelerations = motion_on_grid(trip.motion, trip.grid)
+        lo, hi = reduced.range_m
+        if lengths.min() < lo or lengths.max() > hi:
+            raise ParameterError(
+                "motion",
+                f"l from {lengths.min():.6g} to {lengths.max():.6g} m",
+                f"must stay within {lo:.6g}..{hi:.6g} m, the reduced model's tables "
+                "(the system's travel and 5 % beyond)",
+            )
+        start = reduced.project(trip.x0, float(lengths[0]), float(rates[0]))
+        return cls(reduced, lengths, rates, accelerations, start)
+
+    def stats(self) -> dict[str, Any]:
+        return {
+            "reduced_modes": self.reduced.m,
+            "initial_energy_left_out": self.start.left_out_fraction,
+        }
+
+    def finished(
+        self, method: Method, trip: Trip, reduced_states: np.ndarray, stats: dict
+    ) -> Integration:
+        """The Integration of the reduced states on the grid (2m x N+1): lifted to the
+        model's coordinates, with the reduced model's own energy."""
+        states = self.reduced.lift(reduced_states, self.lengths, self.rates)
+        result = _finished(method, trip, states, stats)
+        motion = np.vstack([self.lengths, self.rates, self.accelerations])
+        return dataclasses.replace(result, energy_J=self.reduced.energy_J(reduced_states, motion))
+
+
 class ReducedCvodes(Method):
     """CVODES (Adams, functional iteration, error control by ``rtol`` and ``atol``) on the
     model's lowest ``reduced_modes`` frozen modes (:mod:`symbolic.reduced`; default
@@ -438,20 +495,9 @@ class ReducedCvodes(Method):
     options = ("rtol", "atol", "max_num_steps", "reduced_modes")
 
     def integrate(self, trip: Trip, settings: Settings) -> Integration:
-        from hoistcable.symbolic.reduced import reduced_model
-
         model, grid = trip.model, trip.grid
-        reduced = reduced_model(model, settings.reduced_modes)
-        lengths, rates, accelerations = motion_on_grid(trip.motion, grid)
-        lo, hi = reduced.range_m
-        if lengths.min() < lo or lengths.max() > hi:
-            raise ParameterError(
-                "motion",
-                f"l from {lengths.min():.6g} to {lengths.max():.6g} m",
-                f"must stay within {lo:.6g}..{hi:.6g} m, the reduced model's tables "
-                "(the system's travel and 5 % beyond)",
-            )
-        start = reduced.project(trip.x0, float(lengths[0]), float(rates[0]))
+        on = _ReducedTrip.of(trip, settings)
+        reduced = on.reduced
         t = ca.MX.sym("t")
         x = ca.MX.sym("x", 2 * reduced.m)
         motion = ca.vertcat(*trip.motion(t))
@@ -475,14 +521,13 @@ class ReducedCvodes(Method):
             "reduced", "cvodes", {"x": x, "t": t, "ode": ode}, float(grid[0]), grid[1:], options
         )
         stats: dict[str, Any] = {
-            "reduced_modes": reduced.m,
+            **on.stats(),
             "error_control": True,
-            "initial_energy_left_out": start.left_out_fraction,
             "compiled": kernel is not built,
         }
         started = time.perf_counter()
         try:
-            out = integrator(x0=start.state)
+            out = integrator(x0=on.start.state)
         except RuntimeError as error:
             states = np.full((trip.x0.size, grid.size), np.nan)
             states[:, 0] = trip.x0
@@ -493,15 +538,89 @@ class ReducedCvodes(Method):
                 "not known)"
             )
             return Integration(states, FAILED, message, stats)
-        reduced_states = np.hstack([start.state[:, None], np.asarray(out["xf"])])
-        states = reduced.lift(reduced_states, lengths, rates)
+        reduced_states = np.hstack([on.start.state[:, None], np.asarray(out["xf"])])
         stats["wall_time_s"] = time.perf_counter() - started
         stats.update(
             {k: v for k, v in integrator.stats().items() if k in ("nsteps", "nfevals", "netfails")}
         )
-        result = _finished(self, trip, states, stats)
-        energy = reduced.energy_J(reduced_states, np.vstack([lengths, rates, accelerations]))
-        return dataclasses.replace(result, energy_J=energy)
+        return on.finished(self, trip, reduced_states, stats)
+
+
+def magnus_step_s(lengths_m: np.ndarray, rates_m_s: np.ndarray) -> float:
+    """The default step of the Magnus method: the time in which the rope's length changes
+    by :data:`MAGNUS_LENGTH_CHANGE` of its shortest, at the trip's top speed (unbounded for
+    a standing car, where the step is exact up to the ends' motion and the output grid
+    sets it). A step of a Magnus method is exact for frozen coefficients, so its error
+    follows the change of l, not the kept frequencies; its accuracy on the paper's trips is
+    in ``benchmarks/RESULTS.md``."""
+    speed = float(np.max(np.abs(rates_m_s)))
+    return np.inf if speed == 0 else MAGNUS_LENGTH_CHANGE * float(np.min(lengths_m)) / speed
+
+
+# the paper's trips at 1 % of l_min a step take one step per output interval of simulate's
+# default grid (38 ms for the prototype); their accuracy at that step and at half of it is
+# in benchmarks/RESULTS.md
+MAGNUS_LENGTH_CHANGE = 0.01
+
+
+class ReducedMagnus(Method):
+    """The fourth-order Magnus method (:mod:`symbolic.magnus`) on the model's lowest
+    ``reduced_modes`` frozen modes, with a fixed step: the largest that divides each output
+    interval and is at most ``step_s`` (default :func:`magnus_step_s`, at most the output
+    interval). Each step is an exponential, exact for frozen coefficients, so the step
+    follows the change of the coefficients rather than the kept frequencies; no error
+    control."""
+
+    name = "magnus"
+    label = "the Magnus method (order 4) on the reduced model"
+    stiff = True
+    error_control = False
+    options = ("step_s", "reduced_modes")
+
+    def integrate(self, trip: Trip, settings: Settings) -> Integration:
+        from hoistcable.symbolic import magnus
+
+        on = _ReducedTrip.of(trip, settings)
+        h_max = settings.step_s
+        if h_max is None:
+            h_max = magnus_step_s(on.lengths, on.rates)
+        if not h_max > 0:
+            raise ParameterError("step_s", settings.step_s, "must be > 0 [s]")
+        grid = trip.grid
+        substeps, h = _fixed_steps(grid, h_max, 10_000_000)
+        steps = substeps * (grid.size - 1)
+        stage = _magnus_stage(on.reduced, trip.ends is not None)
+        ends = None if trip.ends is None else (lambda t: ends_on_grid(trip.ends, t))
+        started = time.perf_counter()
+        reduced_states = magnus.propagate(
+            stage,
+            on.start.state,
+            lambda t: np.vstack(motion_on_grid(trip.motion, t)),
+            ends,
+            float(grid[0]),
+            h,
+            steps,
+            substeps,
+        )
+        reduced_states = np.hstack([on.start.state[:, None], reduced_states])
+        stats = {
+            **on.stats(),
+            "nsteps": steps,
+            "step_s": h,
+            "wall_time_s": time.perf_counter() - started,
+        }
+        return on.finished(self, trip, reduced_states, stats)
+
+
+@functools.lru_cache(maxsize=16)
+def _magnus_stage(reduced: Any, with_ends: bool) -> ca.Function:
+    """The reduced model's stage function (:func:`symbolic.magnus.stage_function`), compiled
+    once per model and cached on disk."""
+    from hoistcable.symbolic.magnus import stage_function
+
+    return compiled(
+        stage_function(reduced, with_ends=with_ends), flags=_REDUCED_FLAGS, derivatives=()
+    )
 
 
 # name -> method; a new integrator is one entry
@@ -512,6 +631,7 @@ METHODS: dict[str, Method] = {
         Cvodes("bdf", "CVODES (BDF)", "bdf", "newton"),
         Gauss(),
         ReducedCvodes(),
+        ReducedMagnus(),
     )
 }
 

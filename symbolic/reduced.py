@@ -44,14 +44,29 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from hoistcable.symbolic.arrays import call, mapped
 from hoistcable.symbolic.cable import CableModel, end_force_of, rk4_next
 from hoistcable.symbolic.chebyshev import ChebyshevTable, fit_chebyshev
 from hoistcable.symbolic.errors import ParameterError
 
-__all__ = ["DEFAULT_REDUCED_MODES", "THETA_FIELDS", "ReducedModel", "reduced_model"]
+__all__ = [
+    "DEFAULT_REDUCED_MODES",
+    "EXPORT_REDUCED_MODES",
+    "THETA_FIELDS",
+    "ReducedModel",
+    "default_reduced_modes",
+    "reduced_model",
+]
 
-# m by target, chosen by measurement (benchmarks/RESULTS.md, the reduced model's accuracy)
-DEFAULT_REDUCED_MODES = {"prototype": 12, "model": 12}
+# m of a simulation: the accuracy goal (0.5 % in displacement, 0.05 % in energy on the
+# paper's trips) needs m = 20 of a parent whose 20 lowest frozen modes are converged, which
+# the parent's upper half is not (its boundary-layer modes: at n = 22 the layered basis's
+# 16th frozen frequency is already 16 % high, at n = 40 its 22nd is within 0.1 %);
+# benchmarks/RESULTS.md
+DEFAULT_REDUCED_MODES = 20
+# m of an exported step: the controller's budget (about 13 µs a step at m = 12, 44 µs at
+# m = 16; benchmarks/RESULTS.md)
+EXPORT_REDUCED_MODES = 12
 # θ of the exported Jacobians: the elevator's fields that the tables depend on
 THETA_FIELDS = ("linear_density_kg_m", "bending_stiffness_N_m2", "nominal_tension_N", "car_mass_kg")
 _LENGTH_MARGIN = 0.05  # the tables cover the system's travel and 5 % beyond each end
@@ -320,10 +335,13 @@ class ReducedModel:
         x = (η, η̇) and motion = (l, l̇, l̈) (CasADi), in the reduced coordinates (so at rest
         it is ½ρ(|η̇|² + ηᵀΛη), which the reduced model keeps):
         |q̇|² = |η̇|² + 2l̇ η̇ᵀWη + l̇² ηᵀZη, q̇ᵀAq = η̇ᵀ(ΦᵀAΦ)η + l̇ ηᵀ(Φ'ᵀAΦ)η."""
+        return self._energy_of(x, motion, self._energy_table[0].expression(motion[0]))
+
+    def _energy_of(self, x: Any, motion: Any, v: Any) -> Any:
+        """:meth:`energy_expression` with the energy table's entries ``v`` at l given."""
         m = self.m
-        table, offsets = self._energy_table
+        offsets = self._energy_table[1]
         l, l_dot, l_ddot = motion[0], motion[1], motion[2]
-        v = table.expression(l)
 
         def block(name: str) -> Any:
             return ca.reshape(v[offsets[name]], m, m).T
@@ -360,9 +378,21 @@ class ReducedModel:
             ["E"],
         )
 
+    @functools.cached_property
+    def _energy_of_values(self) -> ca.Function:
+        table = self._energy_table[0]
+        x, motion = ca.SX.sym("x", 2 * self.m), ca.SX.sym("motion", 3)
+        v = ca.SX.sym("v", table.coefficients.shape[1])
+        return ca.Function(
+            "reduced_energy_of_values", [x, motion, v], [self._energy_of(x, motion, v)]
+        )
+
     def energy_J(self, states: np.ndarray, motion: np.ndarray) -> np.ndarray:
-        """:attr:`energy` of reduced states (2m x N) under the motion (3 x N)."""
-        return np.asarray(self.energy.map(states.shape[1])(states, motion)).ravel()
+        """:attr:`energy` of reduced states (2m x N) under the motion (3 x N): the tables
+        evaluated at once in numpy, the quadratic forms in CasADi."""
+        v = self._energy_table[0].values(motion[0]).T
+        energy = mapped(self._energy_of_values, states.shape[1])
+        return call(energy, states, np.asarray(motion, dtype=float), v)[0].ravel()
 
     @property
     def table_error(self) -> float:
@@ -470,9 +500,12 @@ class ReducedModel:
 
     def lift_expression(self, x: Any, length: Any, length_dot: Any) -> Any:
         """The parent's state (q, q̇) of x = (η, η̇): q = Φη, q̇ = Φη̇ + l̇Φ'η (CasADi)."""
+        return self._lift_of(x, length_dot, self._lift_table[0].expression(length))
+
+    def _lift_of(self, x: Any, length_dot: Any, v: Any) -> Any:
+        """:meth:`lift_expression` with the lift table's entries ``v`` at l given."""
         m, n = self.m, self.n
-        table, offsets = self._lift_table
-        v = table.expression(length)
+        offsets = self._lift_table[1]
         Phi = ca.reshape(v[offsets["Phi"]], m, n).T
         dPhi = ca.reshape(v[offsets["dPhi"]], m, n).T
         eta, eta_dot = x[:m], x[m:]
@@ -492,15 +525,24 @@ class ReducedModel:
             ["q"],
         )
 
+    @functools.cached_property
+    def _lift_of_values(self) -> ca.Function:
+        table = self._lift_table[0]
+        x, l_dot = ca.SX.sym("x", 2 * self.m), ca.SX.sym("l_dot")
+        v = ca.SX.sym("v", table.coefficients.shape[1])
+        return ca.Function("reduced_lift_of_values", [x, l_dot, v], [self._lift_of(x, l_dot, v)])
+
     def lift(
         self, states: np.ndarray, length_m: np.ndarray, length_dot_m_s: np.ndarray
     ) -> np.ndarray:
         """The parent's states (q, q̇) of reduced states (η, η̇) (2m x N) at the lengths
-        and their rates of the same N times: 2n x N."""
+        and their rates of the same N times: 2n x N (the tables evaluated at once in
+        numpy, the products in CasADi)."""
         count = states.shape[1]
-        lengths = np.asarray(length_m, dtype=float).reshape(1, -1)
+        lengths = np.asarray(length_m, dtype=float).ravel()
         rates = np.asarray(length_dot_m_s, dtype=float).reshape(1, -1)
-        return np.asarray(self.lift_function.map(count)(states, lengths, rates))
+        v = self._lift_table[0].values(lengths).T
+        return call(mapped(self._lift_of_values, count), states, rates, v)[0]
 
     def rk4_expression(self, x: Any, motion: Any, h: Any) -> Any:
         """One classical RK4 step of length h, the motion (l, l̇, l̈) at t, t + h/2 and t + h
@@ -537,11 +579,17 @@ _BUILT: dict[tuple, ReducedModel] = {}
 _BUILT_KEPT = 16
 
 
+def default_reduced_modes(parent: CableModel) -> int:
+    """m when none is given: :data:`DEFAULT_REDUCED_MODES`, at most half the parent's n
+    (its converged frozen modes)."""
+    return max(1, min(DEFAULT_REDUCED_MODES, parent.n // 2))
+
+
 def reduced_model(parent: CableModel, modes: int | None = None) -> ReducedModel:
     """The :class:`ReducedModel` of ``parent`` with ``modes`` kept (default
-    :data:`DEFAULT_REDUCED_MODES` of its target), built once per parent (by its key) and m."""
+    :func:`default_reduced_modes`), built once per parent (by its key) and m."""
     if modes is None:
-        modes = min(parent.n, DEFAULT_REDUCED_MODES.get(parent.system.name, 12))
+        modes = default_reduced_modes(parent)
     key = (parent.key(), modes)
     if key not in _BUILT:
         while len(_BUILT) >= _BUILT_KEPT:

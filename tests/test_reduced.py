@@ -104,12 +104,15 @@ def test_the_papers_trip_on_the_reduced_model_matches_its_parent(sway):
 
 
 @pytest.mark.slow
-def test_from_its_own_modes_the_reduced_model_follows_its_parent():
+@pytest.mark.parametrize("method", ["reduced", "magnus"])
+def test_from_its_own_modes_the_reduced_model_follows_its_parent(method):
     # the paper's trip (damped, ζ = 1 %) from a state in the span of the kept modes (the
     # parent's first three frozen modes at l0), so that nothing is left out at the start:
     # what differs is the coupling to the modes above the 16th during the trip, measured
-    # 4.9e-5 in displacement and 1.9e-6 in energy. Without the terms of Φ' (W = ΦᵀΦ' and
-    # the rest) the same run misses by 1.3e-3 and 1.3e-4, so 2e-4 and 1e-5 tell them apart
+    # 4.9e-5 in displacement and 1.9e-6 in energy (CVODES), 5.0e-5 and 1.3e-6 (the Magnus
+    # method at its default 38 ms step: its own error is far below the reduction's).
+    # Without the terms of Φ' (W = ΦᵀΦ' and the rest) the same run misses by 1.3e-3 and
+    # 1.3e-4, so 2e-4 and 1e-5 tell them apart
     system = CASE.prototype
     e = system.elevator
     profile = named_profile(CASE, "quintic", "prototype")
@@ -124,7 +127,7 @@ def test_from_its_own_modes_the_reduced_model_follows_its_parent():
 
     kw = dict(intervals=400, check=True, initial_displacement=shape)
     full = simulate(parent, motion, profile.end_time_s, method="gauss", **kw)
-    red = simulate(parent, motion, profile.end_time_s, method="reduced", reduced_modes=16, **kw)
+    red = simulate(parent, motion, profile.end_time_s, method=method, reduced_modes=16, **kw)
     assert red.stats["initial_energy_left_out"] < 1e-9
     y_full = full.particle_displacement_m
     dy = np.max(np.abs(red.particle_displacement_m - y_full)) / np.max(np.abs(y_full))

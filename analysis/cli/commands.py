@@ -23,6 +23,7 @@ from hoistcable.symbolic.config import load_case
 from hoistcable.symbolic.errors import HoistcableError, ParameterError
 from hoistcable.symbolic.files import check_writable, write_text_atomic
 from hoistcable.symbolic.integrators import METHODS, RIGHT_HAND_SIDES, method_for
+from hoistcable.symbolic.reduced import DEFAULT_REDUCED_MODES, EXPORT_REDUCED_MODES
 
 if TYPE_CHECKING:
     from hoistcable.planning.profile import PiecewiseProfile
@@ -1041,8 +1042,9 @@ def _parser() -> argparse.ArgumentParser:
         type=types.modes("--reduced-modes"),
         default=None,
         metavar="M",
-        help="frozen modes the reduced method keeps of the --modes model (default 12; "
-        "at most --modes)",
+        help="frozen modes the reduced methods (reduced, magnus) keep of the --modes model "
+        f"(default {DEFAULT_REDUCED_MODES}, at most half of --modes: the parent's converged "
+        "modes)",
     )
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("-o", "--output", metavar="FILE.csv", help="write the response as CSV")
@@ -1117,7 +1119,8 @@ def _parser() -> argparse.ArgumentParser:
         type=types.modes("--reduced-modes"),
         default=None,
         metavar="M",
-        help="frozen modes a stiff basis (layered) is exported in (default 12; at most --modes)",
+        help="frozen modes a stiff basis (layered) is exported in "
+        f"(default {EXPORT_REDUCED_MODES}; at most --modes)",
     )
     p.add_argument("-o", "--output", required=True, metavar="DIR")
     p.add_argument("--force", action="store_true", help="replace an existing folder")
