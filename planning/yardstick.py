@@ -2,6 +2,9 @@
 simulated on a given cable model. The front, the sweep, the study and the verification of
 an optimum all measure with it, so that their numbers compare.
 
+It simulates the model itself, never a reduced form of it (the default method of a stiff
+basis): an optimum planned on a reduced model is checked on the full one.
+
 Without sway, the trip departs from the state given (default the system's disturbance,
 Eq. 62/63; a :class:`planning.measured_state.MeasuredState` by its field) and the energy
 is the model's at the profile's end.
@@ -32,6 +35,7 @@ from hoistcable.planning.sway_objective import SwayLoad
 from hoistcable.symbolic.building import Building, Harmonics
 from hoistcable.symbolic.cable import CableModel, shift_functions
 from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.integrators import default_method
 from hoistcable.symbolic.simulation import SimulationResult, simulate, whole_field_energy
 from hoistcable.symbolic.sway import RopeSway
 
@@ -111,6 +115,7 @@ def arrival(
         end,
         intervals=intervals,
         **start,
+        method=default_method(model, full_model=True),
         check=True,
     )
     return Arrival(float(response.energy_J[-1]), (response,))
@@ -238,6 +243,7 @@ def sway_trip(
                 initial_displacement=shape,
                 initial_velocity=velocity,
                 ends=sway_ends(building, motion, sway, phase),
+                method=default_method(model, full_model=True),
                 check=True,
             )
         )

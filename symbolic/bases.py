@@ -44,6 +44,8 @@ __all__ = [
     "DEFAULT_MODES",
     "MAX_MODES",
     "OPTIMAL_MODES",
+    "REDUCED_PARENT_MODES",
+    "STIFF_BASES",
     "Basis",
     "LayerWidths",
     "make_basis",
@@ -287,6 +289,12 @@ BASES: dict[str, Callable[[int, LayerWidths | None], Basis]] = {
 # 12 to 0.01 points). Convergence studies: a sequence up to about twice the default.
 # benchmarks/RESULTS.md has the measurements.
 DEFAULT_MODES = {"clamped": 30, "layered": 22, "legendre": 40, "sine": 30}
+# the bases whose functions are narrower than the cable's layer (Basis.stiff)
+STIFF_BASES = frozenset({"layered", "legendre"})
+# the parent of a reduced model (symbolic/reduced.py), whose cost is at build time only:
+# layered 40 converges its lowest 22 frozen frequencies to 0.1 % on the paper's trips, so
+# that the default 20 kept modes are the converged ones (at 22 only the lowest 12 are)
+REDUCED_PARENT_MODES = {"layered": 40}
 OPTIMAL_MODES = {"clamped": 30, "layered": 18, "legendre": 40, "sine": 30}
 CONVERGENCE_MODES = {
     "clamped": (10, 20, 30, 40, 60, 100, 150),

@@ -24,6 +24,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from hoistcable.symbolic.bases import STIFF_BASES
 from hoistcable.symbolic.cable import (
     END_INPUTS,
     GAUSS_LINEAR_SOLVER,
@@ -53,6 +54,7 @@ __all__ = [
     "Trip",
     "default_method",
     "ends_on_grid",
+    "full_model_method",
     "gauss_step_s",
     "magnus_step_s",
     "method_for",
@@ -202,11 +204,13 @@ class Method:
     whose boundary-layer modes are far faster than the step) at a step set by its low
     modes; ``ends``, ``damping``: takes the moving ends, modal damping; ``backends``: the
     right-hand sides of :data:`RIGHT_HAND_SIDES` it runs (none: it forms its own);
-    ``options``: the fields of :class:`Settings` it reads."""
+    ``options``: the fields of :class:`Settings` it reads; ``reduces``: it integrates the
+    model's lowest frozen modes (:mod:`symbolic.reduced`), not the model itself."""
 
     name: str
     label: str
     stiff: bool
+    reduces: bool = False
     ends: bool = True
     damping: bool = True
     backends: tuple[str, ...] = ()
@@ -492,6 +496,7 @@ class ReducedCvodes(Method):
     name = "reduced"
     label = "CVODES (Adams) on the reduced model"
     stiff = True
+    reduces = True
     options = ("rtol", "atol", "max_num_steps", "reduced_modes")
 
     def integrate(self, trip: Trip, settings: Settings) -> Integration:
@@ -574,6 +579,7 @@ class ReducedMagnus(Method):
     name = "magnus"
     label = "the Magnus method (order 4) on the reduced model"
     stiff = True
+    reduces = True
     error_control = False
     options = ("step_s", "reduced_modes")
 
@@ -623,25 +629,39 @@ def _magnus_stage(reduced: Any, with_ends: bool) -> ca.Function:
     )
 
 
-# name -> method; a new integrator is one entry
+# name -> method; a new integrator is one entry. The order says the defaults
+# (:func:`method_for`): for a stiff basis the reduced model under CVODES, for the model
+# itself the Gauss method
 METHODS: dict[str, Method] = {
     method.name: method
     for method in (
         Cvodes("adams", "CVODES (Adams)", "adams", "functional"),
         Cvodes("bdf", "CVODES (BDF)", "bdf", "newton"),
-        Gauss(),
         ReducedCvodes(),
         ReducedMagnus(),
+        Gauss(),
     )
 }
 
 
-def method_for(*, stiff_basis: bool) -> str:
+def method_for(*, stiff_basis: bool, full_model: bool = False) -> str:
     """The method when none is named: the first of :data:`METHODS` (CVODES Adams), or for a
-    stiff basis the first that integrates one (the Gauss method)."""
-    return next(name for name, m in METHODS.items() if m.stiff or not stiff_basis)
+    stiff basis the first that integrates one (CVODES on the reduced model); with
+    ``full_model`` the first that integrates the model itself (for a stiff basis the Gauss
+    method), as a check of a result planned or computed on the reduced model needs."""
+    return next(
+        name
+        for name, m in METHODS.items()
+        if (m.stiff or not stiff_basis) and not (full_model and m.reduces)
+    )
 
 
-def default_method(model: CableModel) -> str:
+def default_method(model: CableModel, *, full_model: bool = False) -> str:
     """:func:`method_for` the model's basis."""
-    return method_for(stiff_basis=model.basis.stiff)
+    return method_for(stiff_basis=model.basis.stiff, full_model=full_model)
+
+
+def full_model_method(basis: str) -> str:
+    """The default method that integrates a model of the named basis itself (the Gauss
+    method for a stiff one, CVODES Adams otherwise)."""
+    return method_for(stiff_basis=basis in STIFF_BASES, full_model=True)

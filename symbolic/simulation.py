@@ -220,8 +220,8 @@ def simulate(
     [m/s] (default: Eq. 62/63 with the system's amplitude, at rest).
 
     ``method`` is a key of :data:`~symbolic.integrators.METHODS` (default
-    :func:`~symbolic.integrators.default_method`: the Gauss method for the stiff layered
-    basis, CVODES Adams for the others):
+    :func:`~symbolic.integrators.default_method`: CVODES on the reduced model for the
+    stiff layered basis, CVODES Adams for the others):
 
     - ``adams``, ``bdf``: CVODES, with ``rtol``, ``atol`` (default 1e-2 rtol times the
       largest initial modal amplitude), ``iteration`` (``functional`` or ``newton``;
@@ -235,7 +235,13 @@ def simulate(
       what ran.
     - ``gauss``: the fixed-step two-stage Gauss method (step ``step_s``, default
       :func:`gauss_step_s`), A-stable for the stiff basis; ``rtol`` and ``max_num_steps``
-      do not apply to it.
+      do not apply to it. It integrates the model itself, stiff modes and all.
+    - ``reduced``: CVODES (Adams, ``rtol``, ``atol``) on the model's lowest
+      ``reduced_modes`` frozen modes (:mod:`symbolic.reduced`; default
+      :func:`~symbolic.reduced.default_reduced_modes`), lifted back to the model's
+      coordinates.
+    - ``magnus``: the fourth-order Magnus method on the same reduced model, at a fixed step
+      (``step_s``, default :func:`~symbolic.integrators.magnus_step_s`); no error control.
 
     An option a method does not read (``atol``, ``iteration``, ``backend`` for the Gauss
     method, ``step_s`` for CVODES) is a ParameterError naming it.

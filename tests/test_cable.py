@@ -202,7 +202,7 @@ def test_gauss_method_keeps_the_energy_of_the_stiff_layered_model_at_rest():
     system = CASE.prototype
     t = ca.SX.sym("t")
     motion = ca.Function("motion", [t], [60.0 + 0 * t, 0 * t, 0 * t])
-    result = simulate(system, motion, 10.0, modes=18, basis="layered", intervals=20)
+    result = simulate(system, motion, 10.0, modes=18, basis="layered", intervals=20, method="gauss")
     assert result.stats["step_s"] * 2 * np.pi * 1e4 > 10  # the stiff modes are not resolved
     assert np.max(np.abs(result.energy_J / result.energy_J[0] - 1)) < 1e-9
 
@@ -376,8 +376,9 @@ def test_ends_at_rest_give_the_model_without_sway():
     model = CableModel(system, 18, "layered")
     t = ca.SX.sym("t")
     still = ca.Function("ends", [t], [ca.DM.zeros(6) + 0 * t])
-    plain = simulate(model, motion, profile.end_time_s, intervals=100)
-    swayed = simulate(model, motion, profile.end_time_s, intervals=100, ends=still)
+    kw = dict(intervals=100, method="gauss")  # the model itself
+    plain = simulate(model, motion, profile.end_time_s, **kw)
+    swayed = simulate(model, motion, profile.end_time_s, ends=still, **kw)
     assert np.array_equal(plain.q, swayed.q)
     assert np.array_equal(plain.particle_displacement_m, swayed.particle_displacement_m)
     # the energy by quadrature of the whole field against Eq. (61)
@@ -433,6 +434,7 @@ def test_moving_end_force_agrees_with_the_frequency_domain_sway_model():
         initial_velocity=lambda xi: field(xi, (1j * omega * Q).real, 0.0).real,
         ends=ends,
         step_s=h,
+        method="gauss",
     )
     xi = np.linspace(0, 1, 51)
     Y = field(xi, Q, a).astype(complex)

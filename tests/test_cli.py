@@ -153,12 +153,19 @@ def test_convergence_small(capsys):
 
 
 def test_simulate_defaults_to_the_converged_basis(capsys):
-    # outside the paper's reproduction the layered basis is the default, with the n at
-    # which the paper's trip converges to 1 % in displacement (symbolic.bases.DEFAULT_MODES)
+    # outside the paper's reproduction the layered basis is the default, integrated in its
+    # lowest 20 frozen modes by CVODES under error control, from a parent of 40 functions
+    # (symbolic.bases.REDUCED_PARENT_MODES); the Gauss method on the model itself takes the
+    # n at which the paper's trip converges to 1 % in displacement (DEFAULT_MODES)
     assert main(["simulate", "--intervals", "20", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert data["basis"] == "layered" and data["modes"] == 22
+    assert (data["basis"], data["modes"], data["reduced_modes"]) == ("layered", 40, 20)
+    assert data["stats"]["method"] == "reduced" and data["stats"]["error_control"] is True
     assert data["energy_end_J"] > 0
+    assert main(["simulate", "--intervals", "20", "--method", "gauss", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert (data["modes"], data["reduced_modes"], data["stats"]["method"]) == (22, None, "gauss")
+    assert data["stats"]["error_control"] is False
 
 
 def test_bad_modes_is_one_line(capsys):
@@ -353,10 +360,14 @@ def test_acceleration_phase_reaches_optimize_profile(monkeypatch, capsys):
 
 @pytest.mark.parametrize(
     ("basis", "named", "not_named"),
-    [("layered", "the Gauss method", "CVODES"), ("clamped", "CVODES (Adams)", "Gauss")],
+    [
+        ("layered", "CVODES (Adams) on the reduced model", "Gauss"),
+        ("clamped", "CVODES (Adams)", "reduced model"),
+    ],
 )
 def test_simulate_names_the_integrator_that_ran(capsys, basis, named, not_named):
-    # without --method: Gauss for the layered basis, CVODES's Adams method for the clamped
+    # without --method: CVODES on the reduced model for the layered basis, CVODES's Adams
+    # method on the model itself for the clamped
     args = ["simulate", "--target", "model", "--basis", basis, "--modes", "6", "--intervals", "10"]
     assert main(args) == 0
     out = capsys.readouterr().out

@@ -80,6 +80,7 @@ def test_harmonic_steady_state_of_the_time_domain_is_the_frequency_domains():
         initial_displacement=lambda xi: field(xi, Q.real, a).real,
         initial_velocity=lambda xi: field(xi, (1j * omega * Q).real, 0.0).real,
         ends=_harmonic_ends(a, ratio, omega),
+        method="gauss",  # the model itself: the reduced one keeps the lowest modes only
     )
     xi = np.linspace(0, 1, 51)
     Y = field(xi, Q, a).astype(complex)

@@ -34,6 +34,7 @@ from hoistcable.analysis.studies.comparison import (
 )
 from hoistcable.planning.catalog import named_profile
 from hoistcable.symbolic.config import case_from_mapping, lab_from_mapping, load_case, paper_lab
+from hoistcable.symbolic.integrators import full_model_method
 from hoistcable.symbolic.pigroups import characteristic_pi_groups
 from hoistcable.symbolic.scaling import fully_scaled_model
 
@@ -84,6 +85,7 @@ def test_search_error_equals_a_fresh_compare(case):
         modes=6,
         basis="layered",
         model_profile=design_profile(case, system),
+        method="gauss",
         model_step_s=search_step_s(case, system, result.prototype),
     )
     # the same simulations in the same order: equal to the compiled Gauss steps' round-off
@@ -93,7 +95,7 @@ def test_search_error_equals_a_fresh_compare(case):
 def test_every_design_takes_the_prototype_runs_steps(case):
     # search_step_s maps the prototype's Gauss step by the time ratio: the design's trip,
     # on the prototype's output grid mapped the same way, has the same number of steps
-    prototype = simulate_prototype(case, modes=6, basis="layered")
+    prototype = simulate_prototype(case, modes=6, basis="layered", method="gauss")
     v = 0.85 * 1120 / 60 * 3.141592653589793 * 0.065
     choice = DesignChoice("steel", 0.0254, 0.00038, 2.25, 0.8, 0.065, 1.0, "servomotor", v)
     system = choice.build(case, paper_lab()).system
@@ -102,6 +104,7 @@ def test_every_design_takes_the_prototype_runs_steps(case):
         prototype,
         modes=6,
         model_profile=design_profile(case, system),
+        model_method="gauss",
         model_step_s=search_step_s(case, system, prototype),
     )
     assert comparison.model.stats["nsteps"] == prototype.stats["nsteps"]
@@ -114,7 +117,7 @@ def test_fanned_out_search_finds_the_serial_ones_best(case):
     lab = small_lab(
         band_widths_m=[0.0254], initial_lengths_m=[2.25, 2.51], car_masses_kg=[0.8, 1.17]
     )
-    prototype = simulate_prototype(case, modes=6, basis="layered")
+    prototype = simulate_prototype(case, modes=6, basis="layered", method="gauss")
     options = {"modes": 6, "prototype": prototype, "cross": False}
     serial = optimize_design(case, lab, **options, workers=0)
     fanned = optimize_design(case, lab, **options, workers=2)
@@ -127,7 +130,9 @@ def test_search_beats_the_papers_model_in_the_papers_lab(case):
     # at the search's basis and n, against the paper's model (Tables 2-3) under the same
     # Eq. (51) profile and the same prototype run; the small lab holds the paper's band
     # (12.7 mm) and a wider one of the paper's lab
-    prototype = simulate_prototype(case, modes=SEARCH_MODES, basis=SEARCH_BASIS)
+    prototype = simulate_prototype(
+        case, modes=SEARCH_MODES, basis=SEARCH_BASIS, method=full_model_method(SEARCH_BASIS)
+    )
     reference = predicted_error_percent(case, case.model, prototype, modes=SEARCH_MODES)
     result = optimize_design(case, small_lab(), prototype=prototype, workers=0, cross=False)
     assert result.best is not None and result.best.feasible

@@ -134,3 +134,25 @@ def test_from_its_own_modes_the_reduced_model_follows_its_parent(method):
     dE = np.max(np.abs(red.energy_J - full.energy_J)) / np.max(full.energy_J)
     assert dy < 2e-4, dy
     assert dE < 1e-5, dE
+
+
+def test_a_stiff_basis_defaults_to_its_reduced_model_and_checks_on_the_model_itself():
+    # the registry's order says the defaults: a stiff basis is simulated in its reduced form
+    # under error control, and a check of a result (the yardstick, the design search) runs
+    # the model itself; STIFF_BASES, which the CLI reads before any model exists, names the
+    # bases whose models are stiff
+    from hoistcable.symbolic.bases import BASES, STIFF_BASES
+    from hoistcable.symbolic.integrators import (
+        METHODS,
+        default_method,
+        full_model_method,
+    )
+
+    layered = CableModel(CASE.prototype, 24, "layered")
+    assert default_method(layered) == "reduced" and METHODS["reduced"].error_control
+    assert default_method(layered, full_model=True) == full_model_method("layered") == "gauss"
+    assert full_model_method("clamped") == default_method(CableModel(CASE.prototype, 8)) == "adams"
+    for name in BASES:
+        options = {"bending_stiffness_N_m2": 0.0} if name == "sine" else {}
+        model = CableModel(CASE.prototype, 8, name, **options)
+        assert model.basis.stiff == (name in STIFF_BASES), name

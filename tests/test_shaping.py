@@ -116,7 +116,7 @@ def test_transition_matrix_against_simulation_and_liouville(case):
     model = CableModel(system, 8, "layered")
     quintic = quintic_for(e)
     motion = car_motion(quintic, e.initial_length_m)
-    r = simulate(model, motion, quintic.end_time_s, intervals=400)
+    r = simulate(model, motion, quintic.end_time_s, intervals=400, method="gauss")
     phi = transition_matrix(model, motion, quintic.end_time_s, step_s=r.stats["step_s"])
     x0 = model.initial_state(e.initial_length_m, 0.0, quartic_disturbance(0.068))
     xT = phi @ x0

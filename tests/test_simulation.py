@@ -238,7 +238,7 @@ def test_a_right_hand_side_or_option_a_method_cannot_take_is_refused(case):
         simulate(case.model, motion, 0.1, modes=4, method="gauss", backend="mx", **short)
     with pytest.raises(ParameterError, match=r"step_s = 0.001.*not an option of CVODES"):
         simulate(case.model, motion, 0.1, modes=4, method="adams", step_s=1e-3, **short)
-    with pytest.raises(ParameterError, match=r"method = 'rk4'.*adams, bdf, gauss"):
+    with pytest.raises(ParameterError, match=r"method = 'rk4'.*adams, bdf, reduced, magnus, gauss"):
         simulate(case.model, motion, 0.1, modes=4, method="rk4", **short)
     # left to the method, the right-hand side is the first that can run the model, and the
     # result names it

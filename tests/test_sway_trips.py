@@ -58,6 +58,7 @@ def test_worst_phase_bounds_a_direct_run_at_another_phase(quintic_trip):
         initial_displacement=shape,
         initial_velocity=velocity,
         ends=sway_ends(BUILDING, motion, sway, phase),
+        method="gauss",  # the model the trip study measured (the yardstick's)
     )
     xi = np.linspace(0, 1, 101)
     heights = BUILDING.machine_room_height_m - xi[None, :] * run.length_m[:, None]

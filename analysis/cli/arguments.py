@@ -108,16 +108,29 @@ def modes_list(option: str = "--modes") -> Callable[[str], list[int]]:
 
 
 def resolve_modes(args: argparse.Namespace) -> None:
-    """Fill ``--modes`` left out by the user with the default of the command's ``--basis`` (:data:`symbolic.bases.DEFAULT_MODES`; for
-    ``optimize`` :data:`~symbolic.bases.OPTIMAL_MODES`; for ``convergence`` the list
-    :data:`~symbolic.bases.CONVERGENCE_MODES`)."""
-    from hoistcable.symbolic.bases import CONVERGENCE_MODES, DEFAULT_MODES, OPTIMAL_MODES
+    """Fill ``--modes`` left out by the user with the default of the command's ``--basis``
+    (:data:`symbolic.bases.DEFAULT_MODES`; for ``optimize``
+    :data:`~symbolic.bases.OPTIMAL_MODES`; for ``convergence`` the list
+    :data:`~symbolic.bases.CONVERGENCE_MODES`; for a simulation by a reduced method, named
+    or the default, the parent's :data:`~symbolic.bases.REDUCED_PARENT_MODES`)."""
+    from hoistcable.symbolic.bases import (
+        CONVERGENCE_MODES,
+        DEFAULT_MODES,
+        OPTIMAL_MODES,
+        REDUCED_PARENT_MODES,
+        STIFF_BASES,
+    )
+    from hoistcable.symbolic.integrators import METHODS, method_for
 
     basis = getattr(args, "basis", None)
     if getattr(args, "modes", 0) is not None or basis not in DEFAULT_MODES:
         return
     table = {"convergence": CONVERGENCE_MODES, "optimize": OPTIMAL_MODES}
     value = table.get(args.command, DEFAULT_MODES)[basis]
+    if args.command in ("simulate", "compare"):
+        method = getattr(args, "method", None) or method_for(stiff_basis=basis in STIFF_BASES)
+        if METHODS[method].reduces:
+            value = REDUCED_PARENT_MODES.get(basis, value)
     args.modes = list(value) if isinstance(value, tuple) else value
 
 

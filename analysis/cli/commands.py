@@ -133,7 +133,7 @@ def _given(args: argparse.Namespace, names: Mapping[str, str]) -> dict[str, str]
 # the simulator's and the cable model's names of what simulate and compare take as options
 _SIMULATION_OPTIONS = {
     k: f"--{k}" for k in ("modes", "basis", "intervals", "rtol", "method", "backend")
-} | {"reduced_modes": "--reduced-modes"}
+} | {"reduced_modes": "--reduced-modes", "step_s": "--step"}
 
 
 def _warn(text: str) -> None:
@@ -345,6 +345,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
             backend=args.backend,
             method=args.method,
             reduced_modes=args.reduced_modes,
+            step_s=args.step,
             check=True,
         )
     if args.output:
@@ -1045,6 +1046,13 @@ def _parser() -> argparse.ArgumentParser:
         help="frozen modes the reduced methods (reduced, magnus) keep of the --modes model "
         f"(default {DEFAULT_REDUCED_MODES}, at most half of --modes: the parent's converged "
         "modes)",
+    )
+    p.add_argument(
+        "--step",
+        type=types.number("--step", 0.0, 10.0, "s"),
+        default=None,
+        metavar="S",
+        help="the longest fixed step of the magnus and gauss methods [s] (default: theirs)",
     )
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("-o", "--output", metavar="FILE.csv", help="write the response as CSV")

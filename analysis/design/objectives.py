@@ -42,6 +42,7 @@ from hoistcable.planning.yardstick import sway_ends
 from hoistcable.symbolic.building import Building, harmonic_sway
 from hoistcable.symbolic.cable import CableModel, shift_functions
 from hoistcable.symbolic.errors import ParameterError
+from hoistcable.symbolic.integrators import default_method, full_model_method
 from hoistcable.symbolic.parameters import Case, System
 from hoistcable.symbolic.scaling import Similarity
 from hoistcable.symbolic.simulation import SimulationResult, quartic_disturbance, simulate
@@ -107,6 +108,7 @@ def _compare(
         prototype,
         modes=modes,
         model_profile=design_profile(case, system, profile),
+        model_method=full_model_method(prototype.basis),
         model_step_s=search_step_s(case, system, prototype),
     )
 
@@ -162,7 +164,7 @@ class Epsilon(Objective):
 
     def reference(self, case: Case, setting: Setting, shared: dict[str, Any]) -> dict[str, Any]:
         prototype = shared.get("prototype") or simulate_prototype(
-            case, modes=setting.modes, basis=setting.basis
+            case, modes=setting.modes, basis=setting.basis, method=full_model_method(setting.basis)
         )
         return {"prototype": _light(prototype)}
 
@@ -194,7 +196,11 @@ class Gain(Objective):
             source = "comfortable final-energy optimum (planning.optimal, COMFORT)"
         quintic = shared["epsilon"]["prototype"]
         run = simulate_prototype(
-            case, modes=setting.modes, basis=setting.basis, prototype_profile=profile
+            case,
+            modes=setting.modes,
+            basis=setting.basis,
+            prototype_profile=profile,
+            method=full_model_method(setting.basis),
         )
         return {
             "quintic": quintic,
@@ -247,8 +253,11 @@ def sway_trip(
     z_top, a = building.machine_room_height_m, building.top_amplitude_m
     ratio = float(building.shape(z_top - e.initial_length_m) / building.shape(z_top))
     bump = quartic_disturbance(system.disturbance.amplitude_m)
+    model = CableModel(system, modes, basis, damping_ratio=building.damping_ratio)
+    # each candidate is a model of its own, simulated once: the model itself, whose build
+    # costs nothing, rather than a reduced form built for it (seconds a candidate)
     return simulate(
-        CableModel(system, modes, basis, damping_ratio=building.damping_ratio),
+        model,
         motion,
         profile.end_time_s if end_time_s is None else end_time_s,
         intervals=intervals,
@@ -256,6 +265,7 @@ def sway_trip(
         ends=sway_ends(building, motion, sway, 0.0),
         initial_displacement=lambda xi: bump(xi) + shift_functions(xi) @ [a, ratio * a],
         step_s=step_s,
+        method=default_method(model, full_model=True),
         check=True,
     )
 
@@ -354,6 +364,8 @@ def prepare(
             f"{prototype.basis}, n = {prototype.modes}",
             f"must be simulated on the search's basis and n ({setting.basis}, n = {setting.modes})",
         )
+    if prototype is not None and prototype.stats.get("method") != full_model_method(setting.basis):
+        prototype = None  # a run of a reduced model: the search measures on the model itself
     shared: dict[str, Any] = {"prototype": prototype}
     wanted: list[str] = []
     for name in names:

@@ -78,10 +78,11 @@ def simulate_prototype(
     duration_s: float | None = None,
     rtol: float = 1e-8,
     basis: str = "clamped",
+    method: str | None = None,
 ) -> SimulationResult:
     """The prototype's response of Fig. 6 under its profile (default the quintic of
     Table 5) until ``duration_s`` (default the profile's flight time, 38 s), with ``modes``
-    functions of the named ``basis``."""
+    functions of the named ``basis``, by ``method`` (default the basis's)."""
     check_instance("case", case, Case)
     check_count("modes", modes)
     check_count("intervals", intervals)
@@ -99,6 +100,7 @@ def simulate_prototype(
         basis=basis,
         intervals=intervals,
         rtol=rtol,
+        method=method,
         check=True,
     )
 
@@ -154,7 +156,7 @@ def compare_model_with_prototype(
     model_profile: PiecewiseProfile | None = None,
     duration_s: float | None = None,
     rtol: float = 1e-8,
-    model_method: str | None = None,
+    method: str | None = None,
     basis: str = "clamped",
     model_step_s: float | None = None,
 ) -> Comparison:
@@ -164,8 +166,9 @@ def compare_model_with_prototype(
     The model is simulated on the prototype's grid mapped by the time ratio, so that every
     sample compares with one of the prototype; ``duration_s`` (prototype time) defaults to
     the prototype profile's flight time, 38 s. Both use ``modes`` functions of ``basis``
-    (the clamped basis reproduces the paper's figure); ``model_step_s`` is the model's
-    Gauss step (default :func:`~symbolic.simulation.gauss_step_s`).
+    (the clamped basis reproduces the paper's figure) by ``method`` (default the basis's);
+    ``model_step_s`` is the model's Gauss step (default
+    :func:`~symbolic.simulation.gauss_step_s`).
     """
     prototype = simulate_prototype(
         case,
@@ -175,6 +178,7 @@ def compare_model_with_prototype(
         duration_s=duration_s,
         rtol=rtol,
         basis=basis,
+        method=method,
     )
     return compare_with_prototype_result(
         case,
@@ -182,6 +186,6 @@ def compare_model_with_prototype(
         modes=modes,
         model_profile=model_profile,
         rtol=rtol,
-        model_method=model_method,
+        model_method=method,
         model_step_s=model_step_s,
     )
