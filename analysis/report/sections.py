@@ -37,6 +37,7 @@ from hoistcable.planning.drive_formats import standard_drive_tables, write_drive
 from hoistcable.planning.metrics import ride_metrics
 from hoistcable.planning.servo import pvt_table, servo_table, write_servo_table
 from hoistcable.symbolic.export import write_export
+from hoistcable.symbolic.integrators import METHODS, full_model_method
 
 __all__ = ["SECTIONS", "Section", "SectionSpec"]
 
@@ -577,13 +578,17 @@ def convergence_section(study: Study) -> Section:
 @section("basis-convergence")
 def basis_convergence_section(study: Study) -> Section:
     s = study.settings
-    conv = study.convergence(s.basis, s.basis_convergence_modes)
+    # what converges here is the basis: its model itself at each n (the reduced model,
+    # the default elsewhere, would also change its kept modes with n)
+    method = full_model_method(s.basis)
+    conv = study.convergence(s.basis, s.basis_convergence_modes, method)
     text = (
         f"<p>The quintic's response{_ref(study, 'Fig. 6')} on the {html.escape(s.basis)} "
         "basis (sines, cosines and boundary-layer "
         "functions in the clamped subspace), whose frozen-length frequencies converge to the "
         "tensioned beam's where the clamped beam's modes do not (the differences of the "
-        "clamped table above stay large at n = 60).</p>"
+        "clamped table above stay large at n = 60). Each n is the model itself, by "
+        f"{html.escape(METHODS[method].label)}, not its reduced form.</p>"
     )
     text += _convergence_html(conv)
     return Section("basis-convergence", f"Convergence on the {s.basis} basis", text, conv)

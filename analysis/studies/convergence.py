@@ -29,8 +29,11 @@ def point_of(comparison: Comparison) -> tuple[dict[str, Any], tuple[np.ndarray, 
     """One n of the study: the comparison's figures and the prototype's energy and
     displacement curves."""
     summary = comparison.summary()
+    stats = summary["prototype_stats"]
     row = {
         "modes": summary["modes"],
+        "method": stats.get("method"),
+        "reduced_modes": stats.get("reduced_modes"),
         "prototype_energy_start_J": summary["prototype_energy_start_J"],
         "prototype_energy_end_J": summary["prototype_energy_end_J"],
         "predicted_energy_end_J": summary["predicted_energy_end_J"],
@@ -91,7 +94,10 @@ def convergence_table(
     reference = rows[-1]
     e_ref, y_ref = curves[reference["modes"]]
     outputs = [
-        k for k in rows[0] if k not in ("modes", "prototype_wall_time_s", "model_wall_time_s")
+        k
+        for k in rows[0]
+        if k
+        not in ("modes", "method", "reduced_modes", "prototype_wall_time_s", "model_wall_time_s")
     ]
     for row in rows:
         e, y = curves[row["modes"]]
@@ -124,11 +130,16 @@ def convergence_table(
 
 def format_convergence(study: dict[str, Any]) -> str:
     ref = study["reference_modes"]
-    head = f"{'n':>4} {'Ep(0) [J]':>10} {'Ep(end) [J]':>12} {'Em->p(end)':>11} {'ε [%]':>8} {'max|y_p| [m]':>13} {'E_p(t) diff':>12} {'y_p(t) diff':>12} {'t_p [s]':>8} {'t_m [s]':>8}"
-    out = [f"Convergence in the number of modes (differences against n = {ref})", head]
+    head = f"{'n':>4} {'m':>3} {'Ep(0) [J]':>10} {'Ep(end) [J]':>12} {'Em->p(end)':>11} {'ε [%]':>8} {'max|y_p| [m]':>13} {'E_p(t) diff':>12} {'y_p(t) diff':>12} {'t_p [s]':>8} {'t_m [s]':>8}"
+    methods = sorted({str(r.get("method")) for r in study["rows"]})
+    out = [
+        f"Convergence in the number of modes (differences against n = {ref}; "
+        f"method {', '.join(methods)}; m: the reduced model's kept modes, - the model itself)",
+        head,
+    ]
     for r in study["rows"]:
         out.append(
-            f"{r['modes']:>4} {r['prototype_energy_start_J']:>10.6g} {r['prototype_energy_end_J']:>12.6g} "
+            f"{r['modes']:>4} {r.get('reduced_modes') or '-':>3} {r['prototype_energy_start_J']:>10.6g} {r['prototype_energy_end_J']:>12.6g} "
             f"{r['predicted_energy_end_J']:>11.6g} {r['energy_error_percent']:>8.4g} "
             f"{r['prototype_peak_particle_displacement_m']:>13.6g} {r['prototype_energy_curve_rel_diff']:>12.2e} "
             f"{r['prototype_displacement_curve_rel_diff']:>12.2e} {r['prototype_wall_time_s']:>8.2f} {r['model_wall_time_s']:>8.2f}"

@@ -210,10 +210,12 @@ class Study:
         basis: str,
         intervals: int | None = None,
         rtol: float = 1e-8,
+        method: str | None = None,
     ) -> SimulationResult:
-        """The prototype's response under ``profile`` (its flight), from Eq. (62)."""
+        """The prototype's response under ``profile`` (its flight), from Eq. (62), by
+        ``method`` (default the basis's)."""
         intervals = intervals or self.settings.intervals
-        key = ("prototype", profile_key(profile), modes, basis, intervals, rtol)
+        key = ("prototype", profile_key(profile), modes, basis, intervals, rtol, method)
         return self.result(
             key,
             lambda: simulate_prototype(
@@ -223,8 +225,9 @@ class Study:
                 prototype_profile=profile,
                 rtol=rtol,
                 basis=basis,
+                method=method,
             ),
-            f"prototype response, {basis} n = {modes}",
+            f"prototype response, {basis} n = {modes}" + (f", {method}" if method else ""),
         )
 
     def comparison(
@@ -235,14 +238,15 @@ class Study:
         basis: str,
         intervals: int | None = None,
         rtol: float = 1e-8,
+        method: str | None = None,
     ) -> Comparison:
         """Fig. 6 for ``profile``: the prototype under it and the model under its Eq. (51)
-        image, compared by Eq. (64)."""
+        image, compared by Eq. (64), both by ``method`` (default the basis's)."""
         intervals = intervals or self.settings.intervals
         prototype = self.prototype_response(
-            profile, modes=modes, basis=basis, intervals=intervals, rtol=rtol
+            profile, modes=modes, basis=basis, intervals=intervals, rtol=rtol, method=method
         )
-        key = ("comparison", profile_key(profile), modes, basis, intervals, rtol)
+        key = ("comparison", profile_key(profile), modes, basis, intervals, rtol, method)
         return self.result(
             key,
             lambda: compare_with_prototype_result(
@@ -251,19 +255,25 @@ class Study:
                 modes=modes,
                 model_profile=self.model_profile(profile),
                 rtol=rtol,
+                model_method=method,
             ),
-            f"model response, {basis} n = {modes}",
+            f"model response, {basis} n = {modes}" + (f", {method}" if method else ""),
         )
 
-    def quintic_comparison(self, modes: int, basis: str = "clamped") -> Comparison:
+    def quintic_comparison(
+        self, modes: int, basis: str = "clamped", method: str | None = None
+    ) -> Comparison:
         """Fig. 6 as printed (the quintic of Table 5, the model under the Table 6 profile)."""
         quintic = named_profile(self.case, "quintic", "prototype")
-        return self.comparison(quintic, modes=modes, basis=basis)
+        return self.comparison(quintic, modes=modes, basis=basis, method=method)
 
-    def convergence(self, basis: str, modes: tuple[int, ...]) -> dict[str, Any]:
-        """The convergence table of Fig. 6 in n for ``basis``, against its largest n."""
+    def convergence(
+        self, basis: str, modes: tuple[int, ...], method: str | None = None
+    ) -> dict[str, Any]:
+        """The convergence table of Fig. 6 in n for ``basis`` by ``method`` (default the
+        basis's), against its largest n."""
         return convergence_table(
-            [point_of(self.quintic_comparison(n, basis)) for n in sorted(modes)]
+            [point_of(self.quintic_comparison(n, basis, method)) for n in sorted(modes)]
         )
 
     # -- optima --------------------------------------------------------------------------
