@@ -1,11 +1,13 @@
 """The CLI commands of the foundation: design and reproduce."""
 
+import argparse
 import json
 
 import numpy as np
 import pytest
 
 from hoistcable.analysis.cli.commands import main
+from hoistcable.symbolic import paper_case
 
 
 def test_design_json(capsys):
@@ -154,12 +156,22 @@ def test_convergence_small(capsys):
 
 def test_simulate_defaults_to_the_converged_basis(capsys):
     # outside the paper's reproduction the layered basis is the default, integrated in its
-    # lowest 20 frozen modes by CVODES under error control, from a parent of 40 functions
-    # (symbolic.bases.REDUCED_PARENT_MODES); the Gauss method on the model itself takes the
-    # n at which the paper's trip converges to 1 % in displacement (DEFAULT_MODES)
-    assert main(["simulate", "--intervals", "20", "--json"]) == 0
+    # lowest frozen modes (at most half the parent's: 6 of 12 here; 20 of the default
+    # parent's 40) by CVODES under error control; the default parent is
+    # symbolic.bases.REDUCED_PARENT_MODES, and the Gauss method on the model itself takes
+    # the n at which the paper's trip converges to 1 % in displacement (DEFAULT_MODES)
+    from hoistcable.analysis.cli.arguments import resolve_modes
+    from hoistcable.symbolic.cable import CableModel
+    from hoistcable.symbolic.reduced import default_reduced_modes
+
+    for method, n in ((None, 40), ("reduced", 40), ("magnus", 40), ("gauss", 22)):
+        args = argparse.Namespace(command="simulate", basis="layered", modes=None, method=method)
+        resolve_modes(args)
+        assert args.modes == n, method
+    assert default_reduced_modes(CableModel(paper_case().prototype, 40, "layered")) == 20
+    assert main(["simulate", "--modes", "12", "--intervals", "20", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert (data["basis"], data["modes"], data["reduced_modes"]) == ("layered", 40, 20)
+    assert (data["basis"], data["modes"], data["reduced_modes"]) == ("layered", 12, 6)
     assert data["stats"]["method"] == "reduced" and data["stats"]["error_control"] is True
     assert data["energy_end_J"] > 0
     assert main(["simulate", "--intervals", "20", "--method", "gauss", "--json"]) == 0
