@@ -80,14 +80,15 @@ def test_under_building_sway_the_magnus_method_matches_cvodes():
     # both ends swaying near the rope's first frequency, damped (ζ = 1 %): the forcing
     # enters through the augmented state (x, 1), so the step integrates it with the
     # Gauss points' quadrature. The Magnus method at its default step (38 ms) against
-    # CVODES (rtol 1e-10) on the same reduced model (12 of layered n = 24): measured 8.2e-7
-    # in displacement and 1.4e-6 in energy; 1e-5 allows about ten times
+    # CVODES (rtol 1e-10) on the same reduced model (8 of layered n = 16): measured 5.6e-7
+    # in displacement and 1.4e-6 in energy (8.2e-7 and 1.4e-6 with 12 of 24); 1e-5
+    # allows about seven times
     system = CASE.prototype
     e = system.elevator
     profile = named_profile(CASE, "quintic", "prototype")
     motion = car_motion(profile, e.initial_length_m)
-    parent = CableModel(system, 24, "layered", damping_ratio=0.01)
-    kw = dict(ends=_sway(0.05, 2 * np.pi * 0.3), intervals=1000, check=True, reduced_modes=12)
+    parent = CableModel(system, 16, "layered", damping_ratio=0.01)
+    kw = dict(ends=_sway(0.05, 2 * np.pi * 0.3), intervals=1000, check=True, reduced_modes=8)
     cv = simulate(parent, motion, profile.end_time_s, method="reduced", rtol=1e-10, **kw)
     mg = simulate(parent, motion, profile.end_time_s, method="magnus", **kw)
     y = cv.particle_displacement_m
