@@ -433,8 +433,9 @@ class Gauss(Method):
         return _finished(self, trip, states, stats)
 
 
-# the reduced right-hand side and its Jacobian (CVODES asks for it at set-up) are long
-# straight-line code: -O1 compiles them in seconds where -O2 takes a minute
+# the reduced model's stage function (its A and b from the tables) is long straight-line
+# code: -O1 compiles it in seconds where -O2 takes a minute, and -O0, three times faster
+# to compile, runs CVODES three times slower (benchmarks/RESULTS.md)
 _REDUCED_FLAGS = ("-O1",)
 
 
@@ -488,9 +489,9 @@ class _ReducedTrip:
 class ReducedCvodes(Method):
     """CVODES (Adams, functional iteration, error control by ``rtol`` and ``atol``) on the
     model's lowest ``reduced_modes`` frozen modes (:mod:`symbolic.reduced`; default
-    :data:`~symbolic.reduced.DEFAULT_REDUCED_MODES`), its right-hand side compiled to C
-    once per model and cached on disk; the states are lifted back to the model's
-    coordinates on the output grid. Without the stiff modes the step is set by the kept
+    :func:`~symbolic.reduced.default_reduced_modes`), its right-hand side A x + b from the
+    stage function of the Magnus method (compiled to C once per model and cached on disk);
+    the states are lifted back to the model's coordinates on the output grid. Without the stiff modes the step is set by the kept
     ones, so it integrates the stiff layered basis under error control."""
 
     name = "reduced"
@@ -506,14 +507,12 @@ class ReducedCvodes(Method):
         t = ca.MX.sym("t")
         x = ca.MX.sym("x", 2 * reduced.m)
         motion = ca.vertcat(*trip.motion(t))
-        if trip.ends is None:
-            built = reduced.rhs
-            kernel = compiled(built, flags=_REDUCED_FLAGS)
-            ode = kernel(x, motion)
-        else:
-            built = reduced.rhs_with_ends
-            kernel = compiled(built, flags=_REDUCED_FLAGS)
-            ode = kernel(x, motion, ca.vertcat(*_outputs(trip.ends(t))))
+        ends = ca.DM.zeros(6) if trip.ends is None else ca.vertcat(*_outputs(trip.ends(t)))
+        # the model is linear in x: xdot = A x + b with (A, b) of the compiled stage
+        # function, so CVODES's Jacobian is A itself and no derivative code is compiled
+        kernel = _magnus_stage(reduced, trip.ends is not None)
+        A, b = kernel(motion, ends)
+        ode = ca.mtimes(A, x) + b
         options = {
             "abstol": settings.atol,
             "reltol": settings.rtol,
@@ -528,7 +527,7 @@ class ReducedCvodes(Method):
         stats: dict[str, Any] = {
             **on.stats(),
             "error_control": True,
-            "compiled": kernel is not built,
+            "compiled": kernel.class_name() == "External",
         }
         started = time.perf_counter()
         try:
