@@ -17,7 +17,16 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-__all__ = ["CASADI", "GAUSS_A", "GAUSS_B", "GAUSS_C", "NUMPY", "Algebra", "gauss_next"]
+__all__ = [
+    "CASADI",
+    "GAUSS_A",
+    "GAUSS_B",
+    "GAUSS_C",
+    "NUMPY",
+    "Algebra",
+    "gauss_next",
+    "gauss_points",
+]
 
 _R = math.sqrt(3) / 6
 GAUSS_C = (0.5 - _R, 0.5 + _R)
@@ -104,3 +113,11 @@ def gauss_next(
     if f is not None:
         v_next = v_next + h / 2 * (f[0] + f[1])
     return o.vcat([q_next, v_next])
+
+
+def gauss_points(start_s: np.ndarray, h: float) -> np.ndarray:
+    """The two Gauss points t + c_i h of each step of length h starting at ``start_s``, in
+    turn (2N)."""
+    out = np.empty(2 * start_s.size)
+    out[0::2], out[1::2] = start_s + GAUSS_C[0] * h, start_s + GAUSS_C[1] * h
+    return out

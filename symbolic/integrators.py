@@ -34,7 +34,7 @@ from hoistcable.symbolic.cable import (
 from hoistcable.symbolic.compiled import compiled
 from hoistcable.symbolic.errors import ParameterError
 from hoistcable.symbolic.frequencies import pinned_beam_frequencies
-from hoistcable.symbolic.gauss import GAUSS_C
+from hoistcable.symbolic.gauss import gauss_points
 from hoistcable.symbolic.native import cable_rhs
 
 __all__ = [
@@ -380,15 +380,16 @@ def _step_of_coefficients(
     return step, per_step
 
 
-def _fixed_steps(grid: np.ndarray, h_max: float, most: int) -> tuple[int, float]:
-    """The steps an output interval of the uniform ``grid`` and their length: the largest
-    that divides the interval and is at most ``h_max``; at most ``most`` steps in all."""
+def _fixed_steps(grid: np.ndarray, h_max: float, most: int) -> tuple[int, int, float]:
+    """The steps an output interval of the uniform ``grid``, the steps in all and their
+    length: the largest that divides the interval and is at most ``h_max``; at most
+    ``most`` steps in all."""
     interval = float(grid[1] - grid[0])
     substeps = max(1, int(np.ceil(interval / h_max - 1e-9)))
     steps = substeps * (grid.size - 1)
     if steps > most:
         raise ParameterError("step_s", h_max, f"needs {steps} steps: at most {most:,}")
-    return substeps, interval / substeps
+    return substeps, steps, interval / substeps
 
 
 class Gauss(Method):
@@ -412,11 +413,8 @@ class Gauss(Method):
         h_max = gauss_step_s(model, float(lengths.min())) if step_s is None else step_s
         if not h_max > 0:
             raise ParameterError("step_s", step_s, "must be > 0 [s]")
-        substeps, h = _fixed_steps(grid, h_max, 50_000_000)
-        steps = substeps * (grid.size - 1)
-        starts = grid[0] + h * np.arange(steps)
-        stage_times = np.empty(2 * steps)
-        stage_times[0::2], stage_times[1::2] = starts + GAUSS_C[0] * h, starts + GAUSS_C[1] * h
+        substeps, steps, h = _fixed_steps(grid, h_max, 50_000_000)
+        stage_times = gauss_points(grid[0] + h * np.arange(steps), h)
         stage_motion = np.vstack(motion_on_grid(motion, stage_times))
         if model.damping_ratio:
             step = model.gauss_step if ends is None else model.gauss_step_with_ends
@@ -491,8 +489,9 @@ class ReducedCvodes(Method):
     model's lowest ``reduced_modes`` frozen modes (:mod:`symbolic.reduced`; default
     :func:`~symbolic.reduced.default_reduced_modes`), its right-hand side A x + b from the
     stage function of the Magnus method (compiled to C once per model and cached on disk);
-    the states are lifted back to the model's coordinates on the output grid. Without the stiff modes the step is set by the kept
-    ones, so it integrates the stiff layered basis under error control."""
+    the states are lifted back to the model's coordinates on the output grid. Without the
+    stiff modes the step is set by the kept ones, so it integrates the stiff layered basis
+    under error control."""
 
     name = "reduced"
     label = "CVODES (Adams) on the reduced model"
@@ -554,9 +553,10 @@ def magnus_step_s(lengths_m: np.ndarray, rates_m_s: np.ndarray) -> float:
     """The default step of the Magnus method: the time in which the rope's length changes
     by :data:`MAGNUS_LENGTH_CHANGE` of its shortest, at the trip's top speed (unbounded for
     a standing car, where the step is exact up to the ends' motion and the output grid
-    sets it). A step of a Magnus method is exact for frozen coefficients, so its error
-    follows the change of l, not the kept frequencies; its accuracy on the paper's trips is
-    in ``benchmarks/RESULTS.md``."""
+    sets it). A step of a Magnus method is exact for frozen coefficients and bounded at any
+    hω, so it may span several periods of the kept modes; there its error no longer falls
+    as h⁴ (that takes hω_m below about π). Its accuracy on the paper's trips is in
+    ``benchmarks/RESULTS.md``."""
     speed = float(np.max(np.abs(rates_m_s)))
     return np.inf if speed == 0 else MAGNUS_LENGTH_CHANGE * float(np.min(lengths_m)) / speed
 
@@ -571,9 +571,8 @@ class ReducedMagnus(Method):
     """The fourth-order Magnus method (:mod:`symbolic.magnus`) on the model's lowest
     ``reduced_modes`` frozen modes, with a fixed step: the largest that divides each output
     interval and is at most ``step_s`` (default :func:`magnus_step_s`, at most the output
-    interval). Each step is an exponential, exact for frozen coefficients, so the step
-    follows the change of the coefficients rather than the kept frequencies; no error
-    control."""
+    interval). Each step is an exponential, exact for frozen coefficients and stable at any
+    step; no error control."""
 
     name = "magnus"
     label = "the Magnus method (order 4) on the reduced model"
@@ -592,8 +591,7 @@ class ReducedMagnus(Method):
         if not h_max > 0:
             raise ParameterError("step_s", settings.step_s, "must be > 0 [s]")
         grid = trip.grid
-        substeps, h = _fixed_steps(grid, h_max, 10_000_000)
-        steps = substeps * (grid.size - 1)
+        substeps, steps, h = _fixed_steps(grid, h_max, 10_000_000)
         stage = _magnus_stage(on.reduced, trip.ends is not None)
         ends = None if trip.ends is None else (lambda t: ends_on_grid(trip.ends, t))
         started = time.perf_counter()

@@ -1,5 +1,5 @@
-"""The fourth-order Magnus method on the reduced model: an exponential step whose length is
-set by how fast the coefficients change, not by the highest kept frequency.
+"""The fourth-order Magnus method on the reduced model: an exponential step, exact for
+frozen coefficients and stable at any length.
 
 The reduced model (:mod:`symbolic.reduced`) is linear in its state, x' = A(t) x + b(t),
 x = (η, η̇): A(t) is the Jacobian of :meth:`ReducedModel.xdot` under the car's motion and
@@ -9,8 +9,8 @@ z = (x, 1) and Ã = [[A, b], [0, 0]], one step of length h from t is
     z(t + h) = exp(Ω) z(t),   Ω = h/2 (Ã_1 + Ã_2) + (√3/12) h² [Ã_2, Ã_1],
 
 Ã_i at the two Gauss points t + (1/2 ∓ √3/6) h (Iserles and Nørsett's fourth-order
-truncation of the Magnus series; its error involves the commutators of Ã with its time
-derivatives, so a step may span many periods of the kept modes while l changes little).
+truncation of the Magnus series). A step may span several periods of the kept modes; the
+error then stays bounded but falls as h⁴ only once hω_m is below about π.
 The exponentials of all the steps are taken at once (:func:`expm`); the trip is then a
 product of transition matrices. It runs in numpy with no integrator and no error control:
 its accuracy against the converged model is measured in ``benchmarks/RESULTS.md``.
@@ -25,12 +25,11 @@ import casadi as ca
 import numpy as np
 
 from hoistcable.symbolic.arrays import call, mapped
-from hoistcable.symbolic.gauss import GAUSS_C
+from hoistcable.symbolic.gauss import gauss_points
 
 __all__ = [
     "STAGE_INPUTS",
     "expm",
-    "gauss_points",
     "magnus_exponents",
     "propagate",
     "stage_function",
@@ -221,10 +220,3 @@ def _balanced_expm(Omega: np.ndarray, A: np.ndarray) -> np.ndarray:
     scale[:, m : 2 * m] = np.where(omega > 0, omega, 1.0)
     ratio = scale[:, None, :] / scale[:, :, None]
     return _expm_batch(Omega * ratio) / ratio
-
-
-def gauss_points(start_s: np.ndarray, h: float) -> np.ndarray:
-    """The two Gauss points of each step starting at ``start_s``, in turn (2N)."""
-    out = np.empty(2 * start_s.size)
-    out[0::2], out[1::2] = start_s + GAUSS_C[0] * h, start_s + GAUSS_C[1] * h
-    return out

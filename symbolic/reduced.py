@@ -469,27 +469,6 @@ class ReducedModel:
         columns = {name: get(name, self.m, 2) for name in ("P0", "P1", "P2", "Q0", "Q1R")}
         return end_force_of(c, columns, ends)
 
-    @functools.cached_property
-    def rhs(self) -> ca.Function:
-        """``reduced_ode(x, motion) -> xdot`` (SX), x = (η, η̇), the ends fixed."""
-        return self._rhs(with_ends=False)
-
-    @functools.cached_property
-    def rhs_with_ends(self) -> ca.Function:
-        """``reduced_ode_ends(x, motion, ends) -> xdot`` (SX), ``ends`` the six END_INPUTS."""
-        return self._rhs(with_ends=True)
-
-    def _rhs(self, *, with_ends: bool) -> ca.Function:
-        x = ca.SX.sym("x", 2 * self.m)
-        motion = ca.SX.sym("motion", 3)
-        ends = ca.SX.sym("ends", 6)
-        inputs, names = [x, motion, ends], ["x", "motion", "ends"]
-        xdot = self.xdot(x, motion, ends if with_ends else None)
-        if not with_ends:
-            inputs, names = inputs[:2], names[:2]
-        name = "reduced_ode_ends" if with_ends else "reduced_ode"
-        return ca.Function(name, inputs, [xdot], names, ["xdot"])
-
     # -- states ------------------------------------------------------------------------
     def lift_matrices(self, length_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Φ and Φ' at each length, (N, n, m) each."""
